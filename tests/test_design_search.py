@@ -15,8 +15,9 @@ import vsu
 from tests.cli_helpers import one_line, run
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.strength.fatigue import assess_fatigue
-from vsu.analysis.studies.design_search import CHECKS, Candidate, Evaluation
+from vsu.analysis.studies.design_search import CHECKS, Candidate, Evaluation, evaluate, make_problem
 from vsu.analysis.studies.design_study import rank
+from vsu.analysis.studies.parameters import apply_parameters
 from vsu.design.requirement import load_requirement
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -113,3 +114,30 @@ def test_a_candidate_is_what_its_design_file_gives_on_its_own(tmp_path, capsys):
              and d.geometry.envelope_m[1] <= req.envelope.per_unit_m[1])
     assert meets == c["meets_requirement"]
     assert c["binding"] in CHECKS and "free faces" in doc["stress"]
+
+
+def test_the_search_starts_from_the_reference_scaled_by_first_order_mechanics():
+    """The start of n units keeps E I / (L^2 cos a) and L sin^2 a / cos a x n of the reference (the
+    rhombus's first-order stiffness, design_search_start), fits the envelope, and lands near n x eq. (1)
+    on the search model (the old start, the width scaled by n, was 80 % off for n = 3)."""
+    req = load_requirement(PAPER)
+    ref = vsu.load_design("reference")
+    g0 = ref.geometry
+
+    def invariants(d):
+        g, e = d.geometry, d.material.youngs_modulus_Pa
+        return (g.side_length_m * math.sin(g.half_angle_rad) ** 2 / math.cos(g.half_angle_rad),
+                e * g.width_m * g.thickness_m ** 3 / (g.side_length_m ** 2 * math.cos(g.half_angle_rad)))
+
+    s0, b0 = invariants(ref)
+    for material, n in (("maraging_steel", 3), ("ti6al4v", 2)):
+        p = make_problem(req, material, n, ref)
+        d = apply_parameters(p.base, p.keys, p.lo + p.z0 * (p.hi - p.lo))
+        s, b = invariants(d)
+        assert math.isclose(s * n, s0, rel_tol=1e-6) and math.isclose(b, b0, rel_tol=1e-6)
+        assert d.geometry.width_m == req.process_of(material).width_range_m[1]  # the widest: least stress
+        assert d.geometry.corner_thickness_used_m / d.geometry.thickness_m == \
+            g0.corner_thickness_used_m / g0.thickness_m
+        e = evaluate(p, p.z0, p.search_elements)
+        assert e.ratios["envelope_x"] < 1.0 and e.ratios["along_wire"] < 1.0
+        assert float(np.max(np.abs(e.law_errors))) < 0.15

@@ -31,8 +31,8 @@ def register(sub) -> None:
     p.add_argument("requirement", metavar="REQUIREMENT.toml", help="requirement file (docs/requirements.md)")
     p.add_argument("--materials", default=None, metavar="A,B,...",
                    help="materials to search (default: every material of the requirement's processes)")
-    p.add_argument("--units-in-series", default="1", metavar="N|A..B|A,B",
-                   help="numbers of identical rhombi in series to search (default 1; e.g. 1..4)")
+    p.add_argument("--units-in-series", default="1..4", metavar="N|A..B|A,B",
+                   help="numbers of identical rhombi in series to search (default 1..4; e.g. 1, 2,3)")
     p.add_argument("--objective", default="mass", choices=("mass", "length"),
                    help="what to minimise: the stack's mass or its length along the wire (default mass)")
     p.add_argument("--max-evaluations", type=positive_int, default=60, metavar="N",

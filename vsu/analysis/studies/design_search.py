@@ -4,13 +4,15 @@ requirement of a :class:`~vsu.design.requirement.Requirement` with the smallest 
 A stack of n identical rhombi in series has k = k_unit / n at the same tension, so each unit is searched
 against n x the target law; its elongation, mass and length along the wire are n x a unit's. The free
 parameters are those calibration varies (``vsu.analysis.studies.parameters``) with the width and the fillet
-radius free within the process's limits. Each start runs in two phases on a coarse search mesh in the
-plane-strain beam, whose bias against the final model (the default mesh and width model) is measured once
-at the start design and corrected: least squares on the law's
-errors with penalties for the other limits (as :mod:`~vsu.analysis.studies.calibrate` does), then COBYLA on
-the objective with every requirement as a constraint. Every evaluation counts against the budget; the
-candidate is the best feasible design seen (else the nearest one: the smallest violation), checked again
-on the final mesh. The checks are ratios, demand over capacity, each met at <= 1 (:data:`CHECKS`).
+radius free within the process's limits. The search starts from the base design scaled by the rhombus's
+first-order mechanics to n x the law in the material (:mod:`~.design_search_start`). Each start runs in
+three phases on a coarse search mesh in the plane-strain beam, whose bias against the final model (the
+default mesh and width model) is measured at the start design and corrected (:func:`search_start`): least
+squares on the law's errors with penalties for the other limits, Nelder-Mead on the largest check ratio
+until every check is met, then COBYLA on the objective with every requirement as a constraint. Every
+evaluation counts against the budget; the candidate is the best feasible design seen (else the nearest
+one: the smallest violation), checked again on the final mesh. The checks are ratios, demand over
+capacity, each met at <= 1 (:data:`CHECKS`).
 """
 
 from __future__ import annotations
@@ -25,12 +27,14 @@ import numpy as np
 from ...design.model import Design
 from ...design.requirement import Requirement
 from ...design.rhombus.fillet import filleted_volume
+from ...design.rhombus.stack import stack_of
 from ...design.schema import load_material
 from ...errors import AnalysisError, InputError
 from ..flexure.characterise import characterise
 from ..strength.fatigue import assess_fatigue
 from ..strength.notch import CALIBRATED_HALF_ANGLE_RANGE_DEG
-from .parameters import apply_parameters, parameter_value
+from .design_search_start import physics_start
+from .parameters import apply_parameters
 from .requirement_check import (
     CHECKS,
     FAIL,
@@ -137,22 +141,18 @@ def _keys_and_bounds(req: Requirement, material: str, base: Design):
 
 def make_problem(req: Requirement, material: str, units: int, base: Design, objective: str = "mass",
                  search_elements: int = 32) -> Problem:
-    """The search of ``material`` in ``units`` units in series, started from ``base`` (the reference) with
-    the material swapped and its width scaled by n E_base / E (k is proportional to E w), within the
-    process's limits; the search model's bias against the final one (the mesh, and the default model's
-    width effect: the search runs the plane-strain beam) measured there."""
+    """The search of ``material`` in ``units`` units in series, started from ``base`` (the reference, or
+    any unit or stack) scaled by the rhombus's first-order mechanics to n x the law in the new material
+    (:func:`~.design_search_start.physics_start`), within the process's limits; the search model's bias
+    against the final one (the mesh, and the default model's width effect: the search runs the
+    plane-strain beam) measured there."""
     if objective not in OBJECTIVES:
         raise InputError("objective", objective, "one of " + ", ".join(OBJECTIVES))
     mat = load_material(material)
     keys, lo, hi, _ = _keys_and_bounds(req, material, base)
-    d = dataclasses.replace(base, material=mat)
-    x0 = np.array([parameter_value(d, k) for k in keys])
-    scale = units * base.material.youngs_modulus_Pa / mat.youngs_modulus_Pa
-    iw, it = keys.index("width_mm"), keys.index("thickness_mm")
-    want = x0[iw] * scale
-    x0[iw] = min(max(want, lo[iw]), hi[iw])
-    x0[it] *= (want / x0[iw]) ** (1.0 / 3.0)  # what the width cannot give, the thickness (k ~ h^3)
-    x0 = np.clip(x0, lo, hi)
+    unit = stack_of(base, 1) if getattr(base.geometry, "units_in_series", 1) > 1 else base  # one unit
+    d = dataclasses.replace(unit, material=mat)
+    x0 = physics_start(req, d, base, units, keys, lo, hi)
     z0 = (x0 - lo) / (hi - lo)
     loads = req.law.check_loads_N
     try:  # the search mesh's bias in k against the final (default) mesh, at the start design
