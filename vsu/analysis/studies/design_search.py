@@ -27,6 +27,7 @@ import numpy as np
 from ...design.model import Design
 from ...design.requirement import Requirement
 from ...design.rhombus.fillet import filleted_volume
+from ...design.rhombus.geometry import profile_area
 from ...design.rhombus.stack import stack_of
 from ...design.schema import load_material
 from ...errors import AnalysisError, InputError
@@ -58,6 +59,9 @@ POLISH_NEAR = 0.25
 POLISH_ROUNDS = 2
 #: how far inside every limit the search aims on its search model (a fraction of the limit)
 SEARCH_MARGIN = 0.01
+#: ... and inside the law's tolerance: the final model's own discretisation error in k (about 0.1 %, a
+#: fifth of the paper's 0.5 %) should not decide a verdict
+LAW_MARGIN = 0.2
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,7 +173,8 @@ def make_problem(req: Requirement, material: str, units: int, base: Design, obje
 def evaluate(p: Problem, z: np.ndarray, elements: int | None = None) -> Evaluation:
     """The checks of the design at ``z`` (the free parameters scaled to [0, 1]); ``elements=None``: the
     final mesh (no bias correction), else the search mesh with the measured bias corrected and every
-    ratio over 1 - :data:`SEARCH_MARGIN` (the search aims inside the limits, so that the final check on
+    ratio over 1 - :data:`SEARCH_MARGIN` (the law's over 1 - :data:`LAW_MARGIN`; the search aims inside
+    the limits, so that the final check on
     the final model, a little off the corrected search model, still meets them)."""
     req, n = p.requirement, p.units
     x = p.lo + np.clip(z, 0.0, 1.0) * (p.hi - p.lo)
@@ -182,7 +187,9 @@ def evaluate(p: Problem, z: np.ndarray, elements: int | None = None) -> Evaluati
         r = characterise(d, all_loads, mesh, dense_points=3, solid=False,
                          min_safety_factor=req.static.safety_factor, **_search_model(mesh))
         fa = assess_fatigue(r, req.service.tension_cycle_N, req.service.criterion)
-        volume = float(filleted_volume(d))
+        # the final check's mass is exact; the search's leaves out the fillets' few 0.01 mm^2 (a fifth of
+        # an evaluation's time)
+        volume = float(filleted_volume(d) if mesh is None else profile_area(d) * d.geometry.width_m)
     except (InputError, AnalysisError) as exc:
         return Evaluation(np.array(z, float), fail, math.inf, {}, np.full(len(loads), np.nan), str(exc))
     idx = [all_loads.index(t) for t in loads]
@@ -190,7 +197,8 @@ def evaluate(p: Problem, z: np.ndarray, elements: int | None = None) -> Evaluati
     mass = n * volume * d.material.density_kg_per_m3
     c = requirement_margins(req, d, k_unit / n, float(r.min_safety_factor), fa, mass, n)  # k = k_unit / n
     length = c.numbers["stack_length_mm"] / 1e3
-    ratios = c.ratios if mesh is None else {k: v / (1.0 - SEARCH_MARGIN) for k, v in c.ratios.items()}
+    ratios = c.ratios if mesh is None else {
+        k: v / (1.0 - (LAW_MARGIN if k == "law" else SEARCH_MARGIN)) for k, v in c.ratios.items()}
     return Evaluation(np.array(z, float), ratios, mass if p.objective == "mass" else length, c.numbers,
                       c.law_errors)
 
