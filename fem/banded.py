@@ -14,7 +14,8 @@ from ._jit import inline, jit
 __all__ = ["SINGULAR_RATIO", "CHOLESKY", "LU", "NOT_POSITIVE_DEFINITE", "ZERO_PIVOT", "SINGULAR",
            "singular_pivot_index", "cholesky_into", "cholesky_solve_into", "band_solve_inplace", "lu_into",
            "lu_solve_into", "cholesky_factor_into", "factor_into", "factor_workspace", "factor_band",
-           "band_matvec", "solve_into", "factor_solve", "condense_inverse"]
+           "band_matvec", "solve_into", "factor_solve", "condense_inverse", "cholesky_rows_into",
+           "cholesky_rows_factor_into"]
 
 #: a pivot smaller than this times its diagonal entry means a singular matrix (a mechanism)
 SINGULAR_RATIO = 1e-12
@@ -250,6 +251,55 @@ def cholesky_factor_into(bt, U):
     Returns ``(code, k, pivot, diagonal)``: CHOLESKY, NOT_POSITIVE_DEFINITE (``k`` the equation whose pivot
     was not positive) or SINGULAR (``k``, its pivot and diagonal entry)."""
     info = cholesky_into(bt, U)
+    if info >= 0:
+        return NOT_POSITIVE_DEFINITE, info, 0.0, 0.0
+    k, pivot, diagonal = _singular_scan(bt, U, bt.shape[1] - 1, False)
+    if k >= 0:
+        return SINGULAR, k, pivot, diagonal
+    return CHOLESKY, -1, 0.0, 0.0
+
+
+@jit
+def cholesky_rows_into(bt, U):
+    """:func:`cholesky_into` for wide bands, up-looking: column j of the factor (row j of ``U``, contiguous)
+    from dot products of rows, four partial sums each (the right-looking update's strided access is twice
+    as slow at u = 31). The same factor to round-off; returns -1 or the equation whose pivot was not
+    positive."""
+    n, w = bt.shape
+    u = w - 1
+    for j in range(n):
+        k0 = max(0, j - u)
+        oj = u - j
+        for i in range(k0, j + 1):
+            oi = u - i  # U_ki at U[i, oi + k], U_kj at U[j, oj + k]
+            s0 = bt[j, oj + i]
+            s1 = 0.0
+            s2 = 0.0
+            s3 = 0.0
+            k = k0
+            while k + 4 <= i:
+                s0 -= U[i, oi + k] * U[j, oj + k]
+                s1 -= U[i, oi + k + 1] * U[j, oj + k + 1]
+                s2 -= U[i, oi + k + 2] * U[j, oj + k + 2]
+                s3 -= U[i, oi + k + 3] * U[j, oj + k + 3]
+                k += 4
+            while k < i:
+                s0 -= U[i, oi + k] * U[j, oj + k]
+                k += 1
+            s = (s0 + s1) + (s2 + s3)
+            if i < j:
+                U[j, oj + i] = s * U[i, u]
+            elif s > 0.0:
+                U[j, u] = 1.0 / math.sqrt(s)
+            else:
+                return j
+    return -1
+
+
+@jit
+def cholesky_rows_factor_into(bt, U):
+    """:func:`cholesky_factor_into` by :func:`cholesky_rows_into` (wide bands)."""
+    info = cholesky_rows_into(bt, U)
     if info >= 0:
         return NOT_POSITIVE_DEFINITE, info, 0.0, 0.0
     k, pivot, diagonal = _singular_scan(bt, U, bt.shape[1] - 1, False)

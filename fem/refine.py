@@ -10,10 +10,10 @@ import math
 import numpy as np
 
 from ._jit import jit
+from .banded import CHOLESKY, cholesky_rows_factor_into, cholesky_solve_into
 from .errors import SingularStiffnessError
-from .linalg import CHOLESKY, cholesky_factor_into, cholesky_solve_into
 
-__all__ = ["RefinedBandSolver", "refined_solve", "row_band_matvec"]
+__all__ = ["RefinedBandSolver", "refined_solve", "refined_solve_into", "row_band_matvec"]
 
 
 @jit
@@ -35,20 +35,22 @@ def row_band_matvec(bt, x, y):
 
 
 @jit
-def refined_solve(bt, U, have_factor, rhs, max_steps, rtol, rate):
-    """``A z = rhs`` for the symmetric matrix of the row-wise upper band ``bt`` (n, u + 1), with ``U`` the
-    Cholesky factor (:func:`fem.linalg.cholesky_factor_into`) of a nearby matrix when ``have_factor``:
-    refinement steps z += A0^-1 (rhs - A z) until a step is below ``rtol`` of z (at most ``max_steps``;
-    abandoned when a step is not at most ``rate`` times the one before), else ``A`` is factorised into
-    ``U`` and solved.
+def refined_solve_into(bt, U, have_factor, rhs, z, warm, max_steps, rtol, rate):
+    """``A z = rhs`` into ``z`` for the symmetric matrix of the row-wise upper band ``bt`` (n, u + 1), with
+    ``U`` the Cholesky factor (:func:`fem.linalg.cholesky_rows_factor_into`) of a nearby matrix when
+    ``have_factor``: from ``z`` as it is when ``warm`` (a solution of a nearby system), else from
+    A0^-1 rhs, refinement steps z += A0^-1 (rhs - A z) until a step is below ``rtol`` of z (at most
+    ``max_steps``; abandoned when a step is not at most ``rate`` times the one before), else ``A`` is
+    factorised into ``U`` and solved.
 
-    Returns ``(z, code, factorised)``: ``code`` is CHOLESKY or the failure code of the factorisation (then
-    ``z`` is meaningless).
+    Returns ``(code, factorised, steps)``: ``code`` is CHOLESKY or the failure code of the factorisation
+    (then ``z`` is meaningless), ``steps`` the refinement steps taken.
     """
     n = rhs.shape[0]
-    z = np.empty(n)
+    steps = 0
     if have_factor:
-        cholesky_solve_into(U, rhs, z)
+        if not warm:
+            cholesky_solve_into(U, rhs, z)
         r = np.empty(n)
         dz = np.empty(n)
         last = np.inf
@@ -57,6 +59,7 @@ def refined_solve(bt, U, have_factor, rhs, max_steps, rtol, rate):
             for i in range(n):
                 r[i] = rhs[i] - r[i]
             cholesky_solve_into(U, r, dz)
+            steps += 1
             s = 0.0
             zz = 0.0
             for i in range(n):
@@ -65,15 +68,23 @@ def refined_solve(bt, U, have_factor, rhs, max_steps, rtol, rate):
                 zz += z[i] * z[i]
             step = math.sqrt(s)
             if step <= rtol * math.sqrt(zz):
-                return z, CHOLESKY, False
+                return CHOLESKY, False, steps
             if step > rate * last:
                 break
             last = step
-    code, _, _, _ = cholesky_factor_into(bt, U)
+    code, _, _, _ = cholesky_rows_factor_into(bt, U)
     if code != CHOLESKY:
-        return z, code, True
+        return code, True, steps
     cholesky_solve_into(U, rhs, z)
-    return z, CHOLESKY, True
+    return CHOLESKY, True, steps
+
+
+@jit
+def refined_solve(bt, U, have_factor, rhs, max_steps, rtol, rate):
+    """:func:`refined_solve_into` from A0^-1 rhs into a new array: returns ``(z, code, factorised)``."""
+    z = np.empty(rhs.shape[0])
+    code, factorised, _ = refined_solve_into(bt, U, have_factor, rhs, z, False, max_steps, rtol, rate)
+    return z, code, factorised
 
 
 class RefinedBandSolver:

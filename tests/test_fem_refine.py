@@ -56,3 +56,35 @@ def test_not_positive_definite_raises():
     A = -np.eye(n)
     with pytest.raises(SingularStiffnessError, match="not positive definite"):
         RefinedBandSolver(n, u).solve(_rows(A, u), np.ones(n))
+
+
+def test_wide_band_cholesky_and_warm_refinement_match_dense():
+    from fem.banded import CHOLESKY, NOT_POSITIVE_DEFINITE, cholesky_rows_factor_into, cholesky_solve_into
+    from fem.refine import refined_solve_into
+
+    rng = np.random.default_rng(5)
+    for n, u in ((50, 13), (7, 9), (31, 1)):  # a band wider than the matrix, a tridiagonal one
+        A = _spd(n, u, rng)
+        rows = _rows(A, u)
+        U = np.empty_like(rows)
+        code, _, _, _ = cholesky_rows_factor_into(rows, U)
+        assert code == CHOLESKY
+        R = np.linalg.cholesky(A).T  # upper: A = R^T R
+        for j in range(n):  # row j of U holds column j of the factor, its diagonal as 1 / R_jj
+            for d in range(1, min(u, j) + 1):
+                assert U[j, u - d] == pytest.approx(R[j - d, j], rel=1e-12, abs=1e-12 * abs(R[j, j]))
+            assert U[j, u] == pytest.approx(1.0 / R[j, j], rel=1e-13)
+        b = rng.standard_normal(n)
+        x = np.empty(n)
+        cholesky_solve_into(U, b, x)
+        np.testing.assert_allclose(x, np.linalg.solve(A, b), rtol=1e-10)
+        # refinement on that factor for a nearby matrix, from a nearby solution (warm) and from A0^-1 b
+        A1 = A + 1e-3 * n * np.diag(rng.random(n))
+        exact = np.linalg.solve(A1, b)
+        for warm in (True, False):
+            z = exact * (1 + 1e-3 * rng.standard_normal(n))
+            code, factorised, steps = refined_solve_into(_rows(A1, u), U, True, b, z, warm, 8, 1e-12, 0.3)
+            assert code == CHOLESKY and not factorised and 1 <= steps <= 8
+            np.testing.assert_allclose(z, exact, rtol=1e-10)
+    code, k, _, _ = cholesky_rows_factor_into(_rows(-np.eye(4), 1), np.empty((4, 2)))
+    assert code == NOT_POSITIVE_DEFINITE and k == 0

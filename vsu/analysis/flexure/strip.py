@@ -9,7 +9,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse import csr_matrix
 
-from fem.refine import RefinedBandSolver
+from fem.banded import CHOLESKY
+from fem.errors import SingularStiffnessError
+
+from .strip_kernels import StripArrays, StripWork, strip_moment
 
 __all__ = ["PlateStrip"]
 
@@ -127,7 +130,7 @@ class PlateStrip:
     D b kappa + Delta M with Delta M(x) = -D nu [w_y]_{-b/2}^{b/2} + E h kappa int w^2 dy. Bicubic Hermite
     (Bogner-Fox-Schmit) elements on a tensor mesh graded towards the ends and the free edge, half the width
     (symmetry), the mean eliminated exactly; the banded system is solved by
-    :class:`fem.refine.RefinedBandSolver`.
+    :func:`fem.refine.refined_solve` (in :func:`~vsu.analysis.flexure.strip_kernels.strip_moment`).
 
     Parameters: the flexible length and width [m], ``thickness(x)`` [m], E [Pa], nu, the points where
     Delta M is wanted (beam element midpoints) [m], and the elements along the length and the half width.
@@ -206,16 +209,23 @@ class PlateStrip:
         self._band_map = csr_matrix((kept, (row_flat, pair_of)), shape=(self.n * (self.u + 1), pi.size))
         self._rows0 = np.ascontiguousarray(self.band0.T).ravel()
         self._poisson_load = self._load_gauss * (self.nu * self.D_gauss)[None, :]
-        self._solver = RefinedBandSolver(self.n, self.u, REFINE_MAX, REFINE_RTOL, REFINE_RATE)
+        self.arrays = StripArrays(*_csr(self._pair_weight), *_csr(self._band_map), self._rows0,
+                                  *_csr(self._poisson_load), np.ascontiguousarray(self.fy), *_csr(self.Xv),
+                                  np.ascontiguousarray(self._m0), np.ascontiguousarray(self._edge),
+                                  -self._D_eval * self.nu, self.E * self.h_eval, REFINE_MAX, REFINE_RTOL,
+                                  REFINE_RATE)
+        self.work = StripWork(np.empty((self.n, self.u + 1)), np.empty((self.n, self.u + 1)),
+                              np.empty(self.n), np.zeros(5, dtype=np.int64))
 
     def reset(self) -> None:
-        """Forget the last factorisation (the next solve factorises)."""
-        self._solver.reset()
+        """Forget the last factorisation and solution (the next solve factorises)."""
+        self.work.state[0] = 0
+        self.work.state[2] = 0
 
     @property
     def factorisations(self) -> int:
         """How many Cholesky factors the strip's solves computed."""
-        return self._solver.factorisations
+        return int(self.work.state[1])
 
     def _band(self, blocks):
         flat = np.bincount(self._flat, weights=blocks[self._keep], minlength=(self.u + 1) * self.n)
@@ -225,12 +235,23 @@ class PlateStrip:
         return self.E * h**3 / (12.0 * (1.0 - self.nu**2))
 
     def delta_moment(self, kappa_gauss, kappa_eval) -> np.ndarray:
-        """Delta M [N m] at the evaluation points for the signed curvature at the x Gauss points and there."""
-        pairs = self._pair_weight @ (kappa_gauss * kappa_gauss)
-        rows = (self._rows0 + self._band_map @ pairs).reshape(self.n, self.u + 1)
-        rhs = np.outer(self._poisson_load @ kappa_gauss, self.fy).ravel()
-        z = self._solver.solve(rows, rhs)
-        aw = self.Xv @ z.reshape(self.xf.size, self.ny)  # coefficients of the transverse shapes
-        int_w2 = np.sum((aw @ self._m0) * aw, axis=1)
-        return 2.0 * (-self._D_eval * self.nu * (aw @ self._edge)
-                      + self.E * self.h_eval * kappa_eval * int_w2)
+        """Delta M [N m] at the evaluation points for the signed curvature at the x Gauss points and there.
+
+        Raises
+        ------
+        SingularStiffnessError
+            When the strip's matrix is not positive definite.
+        """
+        out = np.empty(self.Xv.shape[0])
+        code = strip_moment(self.arrays, self.work, np.ascontiguousarray(kappa_gauss, dtype=float),
+                            np.ascontiguousarray(kappa_eval, dtype=float), out)
+        if code != CHOLESKY:
+            self.reset()
+            raise SingularStiffnessError("plate strip: the matrix is not positive definite")
+        return out
+
+
+def _csr(a) -> tuple:
+    """(indptr, indices, data) of ``a`` in CSR (the order scipy's product sums in)."""
+    m = csr_matrix(a)
+    return (m.indptr.astype(np.int64), m.indices.astype(np.int64), np.ascontiguousarray(m.data, dtype=float))

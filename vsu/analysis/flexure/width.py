@@ -8,17 +8,24 @@ docs/notes/corner-offsets-and-width.md. SI units.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from fem.errors import FemError
-from fem.solvers import FixedLoadSolver, solve_load_control
+from fem.assembly import COROTATIONAL_MIN_ROTATION
+from fem.banded import factor_workspace
+from fem.errors import ConvergenceError, FemError, SingularStiffnessError
+from fem.solvers import solve_load_control
+from fem.solvers.newton import Iterate, Workspace
+from fem.solvers.system import System
+from fem.solvers.tolerances import Tolerances
 
 from ...design.mesh import build_mesh
 from ...design.model import WIDTH_MODELS
 from ...errors import AnalysisError, InputError
 from .strip import PlateStrip
+from .strip_kernels import FP_BEAM_FAILED, FP_NO_FIXED_POINT, FP_STRIP_SINGULAR, BeamLoads, fixed_point
 
 __all__ = ["ashwell_phi", "ashwell_lambda", "searle_beta", "PlateStrip", "geometric_validity",
            "out_of_range_warning", "width_ratios", "within_validity", "VALIDITY_TEXT",
@@ -44,6 +51,7 @@ REL_STEP = 0.01
 ZERO_LOAD_FRACTION = 1e-3
 #: the nodes of :func:`width_ratios_on_levels`: 0, t_min / 3, 2 t_min / 3, then t_min + j (t_max - t_min) / 8
 NODE_STEPS = (0, 1, 3, 6, 8)
+_TOLERANCES = Tolerances()  # Newton's of the fixed point (fem's defaults)
 _LAMBDA_ASYMPTOTIC = 18.0  # phi = 3/(4 lambda) beyond: the error e^(-2 lambda) is below 1e-15
 
 
@@ -150,11 +158,25 @@ def _cached_strip(g, youngs_modulus_Pa, poisson_ratio, stations) -> tuple[PlateS
 
 class _Beam:
     """The quarter beam under tension t plus the strip's extra element moments dm (self-equilibrated nodal
-    moments), solved by Newton from the state of a nearby load (:class:`fem.solvers.FixedLoadSolver`)."""
+    moments): the plain path by load control, the fixed point with the strip by
+    :func:`~vsu.analysis.flexure.strip_kernels.fixed_point` (Newton from the state of a nearby load)."""
 
     def __init__(self, mesh):
         self.mesh, self.model = mesh, mesh.model
-        self.solver = FixedLoadSolver(mesh.model)
+        self.system = system = System(mesh.model)
+        asm = system.asm
+        rot = asm.eq.reshape(-1, 3)[:, 2]
+        el = self.model.elements
+        self.eq0, self.eq1 = rot[el[:, 0]].astype(np.int64), rot[el[:, 1]].astype(np.int64)
+        self.EI = np.ascontiguousarray(self.model.EI, dtype=float) * np.ones(el.shape[0])
+        n, m = self.model.n_dofs, el.shape[0]
+        #: delta = elongation . u (the mesh's elongation is linear in the displacements)
+        self.elongation = mesh.elongations(np.eye(n).reshape(n, -1, 3))
+        U, W, L, piv = factor_workspace(asm.n_eq, asm.bandwidth)
+        tol = _TOLERANCES
+        self.work = Workspace(np.empty(n), np.empty((asm.n_eq, asm.bandwidth + 1)), np.empty((m, 3)),
+                              np.empty(n if system.has_prescribed else 0), np.empty(asm.n_eq), U, W, L, piv,
+                              np.empty(tol.max_iter + 1))
 
     def plain(self, levels):
         """The plane-strain states at the tensions ``levels`` (ascending): one load path."""
@@ -165,32 +187,35 @@ class _Beam:
         q = state.q
         return self.mesh.elongation(state.u), (q[:, 2] - q[:, 1]) / (2.0 * self.model.EI)
 
-    def solve(self, start, t: float, dm: np.ndarray):
-        el = self.model.elements
-        loads = t * self.model.loads
-        np.add.at(loads[:, 2], el[:, 0], dm)
-        np.add.at(loads[:, 2], el[:, 1], -dm)
-        return self.solver.solve(start, loads)
+    def loads(self, t: float) -> BeamLoads:
+        """The fixed point's beam under the tension t."""
+        tol, system = _TOLERANCES, self.system
+        return BeamLoads(system.asm.to_eq(t * system.F_ref), self.eq0, self.eq1, system.P_kernel, self.EI,
+                         tol.rtol, tol.utol, tol.max_iter, COROTATIONAL_MIN_ROTATION)
 
 
-def _fixed_point(beam, strip, gauss_el, t, start, dm, tol, max_iter=40):
-    """(delta with the width, its state, the converged Delta M, iterations) at tension t, from the state
-    ``start`` and the element moments ``dm`` (None: the strip's at ``start``)."""
-    ei = beam.model.EI
-    if dm is None:
-        _, kappa = beam.read(start)
-        dm = strip.delta_moment(kappa[gauss_el], kappa)
-    state = start
-    for it in range(1, max_iter + 1):
-        state = beam.solve(state, t, dm)
-        d, kappa = beam.read(state)
-        new = strip.delta_moment(kappa[gauss_el], kappa)
-        change = np.max(np.abs(new - dm)) / max(float(np.max(np.abs(ei * kappa))), 1e-300)
-        dm = new
-        if change <= tol:
-            state = beam.solve(state, t, dm)
-            return beam.read(state)[0], state, dm, it
-    raise AnalysisError(f"width model: no fixed point at t = {t:g} N within {max_iter} iterations")
+def _iterate(state) -> Iterate:
+    """A state's displacements and element state as the (new) arrays the compiled Newton updates."""
+    return Iterate(np.array(state.u, float).reshape(-1), np.array(state.chord, float),
+                   np.array(state.stretch, float), np.array(state.psi, float),
+                   np.array(state.theta_local, float))
+
+
+def _fixed_point(beam, strip, gauss_el, t, it, dm, tol, max_iter=40):
+    """(delta with the width, iterations) at tension t from the iterate ``it`` and the element moments
+    ``dm`` (nan: the strip's at ``it``, whose local forces are then in ``beam.work.q``), both updated in
+    place to the fixed point."""
+    outcome, its = fixed_point(beam.system.asm.arrays, beam.loads(t), strip.arrays, strip.work, gauss_el, it,
+                               beam.work, dm, tol, max_iter)
+    if outcome == FP_BEAM_FAILED:
+        raise ConvergenceError(f"warm start at t = {t:g} N: no convergence within {_TOLERANCES.max_iter} "
+                               f"corrections", math.nan)
+    if outcome == FP_STRIP_SINGULAR:
+        strip.reset()
+        raise SingularStiffnessError("plate strip: the matrix is not positive definite")
+    if outcome == FP_NO_FIXED_POINT:
+        raise AnalysisError(f"width model: no fixed point at t = {t:g} N within {max_iter} iterations")
+    return float(beam.elongation @ it.u), its
 
 
 def geometric_validity(design) -> tuple[float, float, bool]:
@@ -233,12 +258,14 @@ def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE):
         plain = beam.plain(levels)
         for i in range(force.size):
             (lo0, klo), (hi0, khi) = (beam.read(plain[2 * i + j]) for j in (0, 1))
-            lo = _fixed_point(beam, strip, gauss_el, levels[2 * i], plain[2 * i], None, tolerance)
-            hi = _fixed_point(beam, strip, gauss_el, levels[2 * i + 1], lo[1], lo[2], tolerance)
-            kr.append((hi0 - lo0) / (hi[0] - lo[0]))
-            dr.append((hi[0] + lo[0]) / (hi0 + lo0))
+            it, dm = _iterate(plain[2 * i]), np.full(beam.EI.size, np.nan)
+            beam.work.q[:] = plain[2 * i].q
+            lo, its_lo = _fixed_point(beam, strip, gauss_el, levels[2 * i], it, dm, tolerance)
+            hi, its_hi = _fixed_point(beam, strip, gauss_el, levels[2 * i + 1], it, dm, tolerance)
+            kr.append((hi0 - lo0) / (hi - lo))
+            dr.append((hi + lo) / (hi0 + lo0))
             beta.append(float(np.max(searle_beta(design.geometry.width_m, h, 0.5 * (klo + khi)))))
-            its += lo[3] + hi[3]
+            its += its_lo + its_hi
     except FemError as exc:
         raise AnalysisError(f"{design.name}: width model: FE solve failed: {exc}") from exc
     return np.array(kr), np.array(dr), np.array(beta), its

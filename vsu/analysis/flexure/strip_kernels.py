@@ -1,0 +1,223 @@
+"""The compiled kernels of the width model: the plate strip's Delta M for a curvature field
+(:func:`strip_moment`, what :meth:`vsu.analysis.flexure.strip.PlateStrip.delta_moment` runs) and the fixed
+point of the quarter beam under tension with the strip's Delta M as element moments (:func:`fixed_point`:
+Newton of the beam (:func:`fem.solvers.newton.newton_core`) and the strip's solve alternated in one compiled
+call per load, no Python per iteration). The arrays they take are built by the strip and by
+:mod:`vsu.analysis.flexure.width`. SI units.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from fem._jit import jit
+from fem.banded import CHOLESKY
+from fem.refine import refined_solve_into
+from fem.solvers.newton import FIXED_LOAD, Control, Loading, newton_core
+
+__all__ = ["StripArrays", "StripWork", "BeamLoads", "strip_moment", "fixed_point", "curvatures",
+           "FP_CONVERGED", "FP_BEAM_FAILED", "FP_STRIP_SINGULAR", "FP_NO_FIXED_POINT"]
+
+#: outcomes of :func:`fixed_point`
+FP_CONVERGED, FP_BEAM_FAILED, FP_STRIP_SINGULAR, FP_NO_FIXED_POINT = 0, 1, 2, 3
+
+
+class StripArrays(NamedTuple):
+    """The strip's linear algebra (:class:`~vsu.analysis.flexure.strip.PlateStrip`), as sparse maps."""
+
+    #: CSR (n_pairs rows, ng columns) of E h int N_i N_k at the Gauss points: the kappa^2 pair weights
+    pw_ptr: np.ndarray
+    pw_idx: np.ndarray
+    pw_val: np.ndarray
+    #: CSR (n (u + 1) rows, n_pairs columns): each pair's block my0 at its place in the row-wise band
+    bm_ptr: np.ndarray
+    bm_idx: np.ndarray
+    bm_val: np.ndarray
+    #: (n (u + 1),) the band without the kappa^2 term
+    rows0: np.ndarray
+    #: CSR (nxf rows, ng columns): the Poisson load nu D int N at the Gauss points
+    pl_ptr: np.ndarray
+    pl_idx: np.ndarray
+    pl_val: np.ndarray
+    #: (ny,) the edge slope of each transverse shape (the Poisson load's y factor)
+    fy: np.ndarray
+    #: CSR (m rows, nxf columns): the x basis at the evaluation points
+    xv_ptr: np.ndarray
+    xv_idx: np.ndarray
+    xv_val: np.ndarray
+    #: (ny, ny) int w_a w_b dy; (ny,) w at the edge
+    m0: np.ndarray
+    edge: np.ndarray
+    #: (m,) -D nu and E h at the evaluation points
+    poisson_eval: np.ndarray
+    eh_eval: np.ndarray
+    #: refinement of :func:`fem.refine.refined_solve`
+    max_steps: int
+    rtol: float
+    rate: float
+
+
+class StripWork(NamedTuple):
+    """What the strip's solves keep: the band ``rows`` (n, u + 1), its last factor ``U``, the last
+    solution ``z`` (n,) and ``state`` (int64, 5: whether ``U`` holds a factor, how many factors were
+    computed, whether ``z`` holds a solution (the next solve starts from it), how many refinement steps
+    and solves were made)."""
+
+    rows: np.ndarray
+    U: np.ndarray
+    z: np.ndarray
+    state: np.ndarray
+
+
+class BeamLoads(NamedTuple):
+    """The beam of the fixed point: the tension's load on the equations ``F_t`` (n_eq,), the equations of
+    each element's end rotations ``eq0, eq1`` (m,; -1 where supported), the prescribed pattern ``P_ref``
+    (empty: none), EI (m,) and Newton's tolerances."""
+
+    F_t: np.ndarray
+    eq0: np.ndarray
+    eq1: np.ndarray
+    P_ref: np.ndarray
+    EI: np.ndarray
+    rtol: float
+    utol: float
+    max_corrections: int
+    min_rotation: float
+
+
+@jit
+def _csr_matvec(ptr, idx, val, x, y):
+    """y = A x for the CSR matrix (ptr, idx, val), summed in index order (as scipy's)."""
+    for r in range(ptr.shape[0] - 1):
+        s = 0.0
+        for j in range(ptr[r], ptr[r + 1]):
+            s += val[j] * x[idx[j]]
+        y[r] = s
+
+
+@jit
+def strip_moment(sa, sw, kg, kappa, out):
+    """Delta M [N m] at the evaluation points into ``out`` for the signed curvature ``kg`` at the x Gauss
+    points and ``kappa`` at the evaluation points [1/m] (the strip of
+    :class:`~vsu.analysis.flexure.strip.PlateStrip`: band and load assembled, solved by
+    :func:`fem.refine.refined_solve` on ``sw``'s last factor). Returns the factor code (CHOLESKY or the
+    failure of the factorisation; then ``out`` is meaningless)."""
+    ng = kg.shape[0]
+    kg2 = np.empty(ng)
+    for g in range(ng):
+        kg2[g] = kg[g] * kg[g]
+    pairs = np.empty(sa.pw_ptr.shape[0] - 1)
+    _csr_matvec(sa.pw_ptr, sa.pw_idx, sa.pw_val, kg2, pairs)
+    flat = sw.rows.reshape(-1)
+    _csr_matvec(sa.bm_ptr, sa.bm_idx, sa.bm_val, pairs, flat)
+    for i in range(flat.shape[0]):
+        flat[i] = sa.rows0[i] + flat[i]
+    nxf, ny = sa.pl_ptr.shape[0] - 1, sa.fy.shape[0]
+    px = np.empty(nxf)
+    _csr_matvec(sa.pl_ptr, sa.pl_idx, sa.pl_val, kg, px)
+    rhs = np.empty(nxf * ny)
+    for i in range(nxf):
+        for a in range(ny):
+            rhs[i * ny + a] = px[i] * sa.fy[a]
+    z = sw.z
+    code, factorised, steps = refined_solve_into(sw.rows, sw.U, sw.state[0] != 0, rhs, z, sw.state[2] != 0,
+                                                 sa.max_steps, sa.rtol, sa.rate)
+    sw.state[3] += steps
+    sw.state[4] += 1
+    if factorised:
+        sw.state[1] += 1
+        sw.state[0] = 1 if code == CHOLESKY else 0
+    sw.state[2] = 1 if code == CHOLESKY else 0
+    if code != CHOLESKY:
+        return code
+    m = out.shape[0]
+    aw = np.empty(ny)
+    for e in range(m):
+        for a in range(ny):
+            s = 0.0
+            for j in range(sa.xv_ptr[e], sa.xv_ptr[e + 1]):
+                s += sa.xv_val[j] * z[sa.xv_idx[j] * ny + a]
+            aw[a] = s
+        w2 = 0.0
+        for b in range(ny):
+            s = 0.0
+            for a in range(ny):
+                s += aw[a] * sa.m0[a, b]
+            w2 += s * aw[b]
+        slope = 0.0
+        for a in range(ny):
+            slope += aw[a] * sa.edge[a]
+        out[e] = 2.0 * (sa.poisson_eval[e] * slope + sa.eh_eval[e] * kappa[e] * w2)
+    return code
+
+
+@jit
+def curvatures(q, EI, kappa):
+    """The signed curvature (M2 - M1) / (2 EI) of every element into ``kappa`` from local forces ``q``."""
+    for e in range(kappa.shape[0]):
+        kappa[e] = (q[e, 2] - q[e, 1]) / (2.0 * EI[e])
+
+
+@jit
+def _beam_newton(arrays, bl, dm, it, work):
+    """Newton of the beam under the tension and the element moments ``dm`` (nodal moments dm at each
+    element's first node, -dm at its second) from the iterate ``it`` (in place). Returns converged."""
+    F = bl.F_t.copy()
+    for e in range(dm.shape[0]):
+        if bl.eq0[e] >= 0:
+            F[bl.eq0[e]] += dm[e]
+    for e in range(dm.shape[0]):
+        if bl.eq1[e] >= 0:
+            F[bl.eq1[e]] -= dm[e]
+    s = 0.0
+    for i in range(F.shape[0]):
+        s += F[i] * F[i]
+    ctl = Control(FIXED_LOAD, 1.0, 0.0, 0.0, 0.0, F[:0], bl.rtol, bl.utol, bl.max_corrections,
+                  bl.min_rotation)
+    converged, _, _, _, _, _, _ = newton_core(arrays, Loading(F, np.sqrt(s), bl.P_ref), ctl, it, work)
+    return converged
+
+
+@jit
+def _strip_at(sa, sw, gauss_el, kappa, kg, out):
+    """:func:`strip_moment` for the curvature ``kappa`` of every beam element (``gauss_el``: the element of
+    each x Gauss point; ``kg`` its work array)."""
+    for g in range(kg.shape[0]):
+        kg[g] = kappa[gauss_el[g]]
+    return strip_moment(sa, sw, kg, kappa, out)
+
+
+@jit
+def fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, tol, max_iter):
+    """The beam under its tension with the strip's Delta M, iterated to a fixed point from the iterate
+    ``it`` and the element moments ``dm`` (both in place): beam, curvature, the strip's Delta M, until
+    Delta M changes by less than ``tol`` of the largest moment, then the beam once more (``gauss_el``: the
+    element of each of the strip's x Gauss points). ``work.q`` holds
+    the start's local forces when ``dm`` is to be the strip's at the start (``dm[0]`` nan).
+
+    Returns ``(outcome, iterations)``: FP_CONVERGED, FP_BEAM_FAILED, FP_STRIP_SINGULAR or
+    FP_NO_FIXED_POINT."""
+    m = dm.shape[0]
+    kappa, new, kg = np.empty(m), np.empty(m), np.empty(gauss_el.shape[0])
+    if np.isnan(dm[0]):
+        curvatures(work.q, bl.EI, kappa)
+        if _strip_at(sa, sw, gauss_el, kappa, kg, dm) != CHOLESKY:
+            return FP_STRIP_SINGULAR, 0
+    for k in range(1, max_iter + 1):
+        if not _beam_newton(arrays, bl, dm, it, work):
+            return FP_BEAM_FAILED, k
+        curvatures(work.q, bl.EI, kappa)
+        if _strip_at(sa, sw, gauss_el, kappa, kg, new) != CHOLESKY:
+            return FP_STRIP_SINGULAR, k
+        dmax, mmax = 0.0, 0.0
+        for e in range(m):
+            dmax = max(dmax, abs(new[e] - dm[e]))
+            mmax = max(mmax, abs(bl.EI[e] * kappa[e]))
+            dm[e] = new[e]
+        if dmax / max(mmax, 1e-300) <= tol:
+            if not _beam_newton(arrays, bl, dm, it, work):
+                return FP_BEAM_FAILED, k
+            return FP_CONVERGED, k
+    return FP_NO_FIXED_POINT, max_iter
