@@ -27,7 +27,6 @@ import numpy as np
 from ...design.model import Design
 from ...design.requirement import Requirement
 from ...design.rhombus.fillet import filleted_volume
-from ...design.rhombus.geometry import profile_area
 from ...design.rhombus.stack import stack_of
 from ...design.schema import load_material
 from ...errors import AnalysisError, InputError
@@ -187,9 +186,7 @@ def evaluate(p: Problem, z: np.ndarray, elements: int | None = None) -> Evaluati
         r = characterise(d, all_loads, mesh, dense_points=3, solid=False,
                          min_safety_factor=req.static.safety_factor, **_search_model(mesh))
         fa = assess_fatigue(r, req.service.tension_cycle_N, req.service.criterion)
-        # the final check's mass is exact; the search's leaves out the fillets' few 0.01 mm^2 (a fifth of
-        # an evaluation's time)
-        volume = float(filleted_volume(d) if mesh is None else profile_area(d) * d.geometry.width_m)
+        volume = float(filleted_volume(d))  # also the check that the fillets fit (their tangent points)
     except (InputError, AnalysisError) as exc:
         return Evaluation(np.array(z, float), fail, math.inf, {}, np.full(len(loads), np.nan), str(exc))
     idx = [all_loads.index(t) for t in loads]
