@@ -107,6 +107,9 @@ def test_cli_switch_and_outputs_name_the_model(tmp_path):
     text = _run("characterise", "reference", "--elements-per-side", "16", "--out", str(tmp_path)).stdout
     assert "corner offsets root: rigid" in text
     rows = (tmp_path / "reference_points.csv").read_text().splitlines()
-    assert rows[0].endswith(",corner_offsets") and rows[1].endswith(",root")
+    head = rows[0].split(",")  # the model a row used: corner offsets, width model, discretisation
+    assert head[-5:] == ["corner_offsets", "width_model", "elements_per_side", "discretisation",
+                         "stiffness_error_estimate_N_per_m"]
+    assert ",root,plate-strip,16," in rows[1] and "one mesh" in rows[1]
     bad = _run("characterise", "reference", "--corner-offsets", "rigid")
     assert bad.returncode == 2 and "--corner-offsets" in bad.stderr

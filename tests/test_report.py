@@ -35,9 +35,11 @@ HEADERS = {
     "characterisation_points.csv": ["variant", "force_N", "elongation_mm", "stiffness_N_per_m",
                                     "eq1_stiffness_N_per_m", "deviation_from_eq1_percent",
                                     "fit_stiffness_N_per_m", "max_stress_MPa", "safety_factor",
-                                    "meets_safety_factor", "corner_offsets"],
+                                    "meets_safety_factor", "corner_offsets", "width_model",
+                                    "elements_per_side", "discretisation", "stiffness_error_estimate_N_per_m"],
     "characterisation_dense.csv": ["variant", "force_N", "elongation_mm", "stiffness_N_per_m",
-                                   "max_stress_MPa", "safety_factor"],
+                                   "max_stress_MPa", "safety_factor", "width_model", "elements_per_side",
+                                   "discretisation"],
     "stress_profile.csv": ["variant", "force_N", "element", "s_start_over_L", "s_end_over_L",
                            "max_stress_MPa", "stress_over_yield"],
     "joint_stiffness_map.csv": ["law", "dx_model", "angle_rad", "angle_deg", "torque_Nm", "k_min_Nm_per_rad",
@@ -222,6 +224,9 @@ def test_summary(report):
     assert s["reference"]["eq1_max_deviation_percent"] == pytest.approx(100 * rep.eq1_max_deviation)
     assert set(s["ranking"]) >= {"range", "linearity", "safety"}
     assert s["rejected"] == [] and s["exit_status"] == 0
+    model = s["model"]["reference"]  # every variant's model: width model and discretisation (a given mesh)
+    assert model["width_model"] == "plate-strip" and model["discretisation"]["elements_per_side"] == N
+    assert model["discretisation"]["extrapolated"] is False
     text = format_summary(rep)
     assert "wrote " in text and "reference" in text
 
@@ -231,6 +236,8 @@ def test_reference_regenerates_eq1_default_mesh(tmp_path):
     out = tmp_path / "ref"
     rep = build_report([], out)
     assert rep.reference.result.elements_per_side >= 48
+    disc = json.loads((out / "summary.json").read_text())["model"]["reference"]["discretisation"]
+    assert disc["extrapolated"] and max(disc["stiffness_error_estimate_percent"]) < 0.01  # converged
     assert rep.eq1_regenerated and rep.eq1_max_deviation < EQ1_TOLERANCE
     pts = pd.read_csv(out / "characterisation_points.csv")
     assert len(pts) == 9 and pts["deviation_from_eq1_percent"].abs().max() < 100 * EQ1_TOLERANCE

@@ -10,14 +10,14 @@ import numpy as np
 
 from .units import from_si
 
-__all__ = ["points_columns", "dense_columns", "to_dataframe", "result_text"]
+__all__ = ["points_columns", "dense_columns", "model_columns", "to_dataframe", "result_text"]
 
 
 def points_columns(res) -> dict:
     """A characterisation at its requested loads: force_N, elongation_mm, stiffness_N_per_m, max_stress_MPa
     (the stress measure's: von Mises), safety_factor, fit_stiffness_N_per_m, meets_safety_factor,
-    max_normal_stress_MPa (the extreme-fibre stress), stress_measure and corner_offsets (the beam model's
-    rule)."""
+    max_normal_stress_MPa (the extreme-fibre stress), stress_measure, corner_offsets (the beam model's
+    rule) and :func:`model_columns`."""
     normal = res.max_normal_stress_Pa if res.max_normal_stress_Pa is not None else np.full(res.force_N.size,
                                                                                           math.nan)
     return {
@@ -29,15 +29,30 @@ def points_columns(res) -> dict:
         "max_normal_stress_MPa": from_si(normal, "MPa"),
         "stress_measure": [res.stress_measure] * int(res.force_N.size),
         "corner_offsets": [res.corner_offsets.rule] * res.force_N.size,
+        **model_columns(res),
     }
 
 
+def model_columns(res, dense: bool = False) -> dict:
+    """The model a characterisation used, one value a row: width_model (``plate-strip``, ``none``, or
+    ``none (outside the plate-strip range: ...)`` with the band), elements_per_side, discretisation (in
+    words) and, at the requested loads (not ``dense``), stiffness_error_estimate_N_per_m (the discretisation
+    error estimate; empty without extrapolation)."""
+    n = int(res.dense_force_N.size if dense else res.force_N.size)
+    out = {"width_model": [res.model_name] * n, "elements_per_side": [res.elements_per_side] * n,
+           "discretisation": [res.discretisation] * n}
+    if not dense:
+        out["stiffness_error_estimate_N_per_m"] = res.stiffness_error_estimate_N_per_m
+    return out
+
+
 def dense_columns(res) -> dict:
-    """A characterisation on its dense curve: force_N, elongation_mm, stiffness_N_per_m, max_stress_MPa."""
+    """A characterisation on its dense curve: force_N, elongation_mm, stiffness_N_per_m, max_stress_MPa and
+    :func:`model_columns`."""
     return {
         "force_N": res.dense_force_N, "elongation_mm": from_si(res.dense_elongation_m, "mm"),
         "stiffness_N_per_m": res.dense_stiffness_N_per_m,
-        "max_stress_MPa": from_si(res.dense_max_stress_Pa, "MPa"),
+        "max_stress_MPa": from_si(res.dense_max_stress_Pa, "MPa"), **model_columns(res, dense=True),
     }
 
 
@@ -54,7 +69,7 @@ def result_text(res) -> str:
     factor, then a table at the requested loads."""
     d = res.design
     fit = res.fit
-    lines = [f"{d.name}: {res.model} model, {res.elements_per_side} elements per side",
+    lines = [f"{d.name}: {res.model} model, {res.discretisation}; width model {res.model_name}",
              f"  fitted law k_v = {fit.a:.6g} t^2 + {fit.b:.6g} t + {fit.c:.6g} N/m (R^2 = {fit.r2:.6f})",
              f"  range k(t_max)/k(t_min) = {res.range:.4g}; safety factor {res.min_safety_factor:.3g} "
              f"(required {res.required_safety_factor:g}; stress: {res.stress_measure})",

@@ -8,6 +8,8 @@ outside the 100..900 N it was fitted on. The exit status stays 0: the analysis i
 
 from __future__ import annotations
 
+import argparse
+
 from ..design.mesh import MODELS
 from ._common import (
     FATIGUE_FLAGS,
@@ -40,13 +42,14 @@ def register(sub) -> None:
     p.add_argument("design", metavar="DESIGN.toml", help="design file (units in keys)")
     add_loads(p)
     p.add_argument("--elements-per-side", type=elements_per_side, default=None, metavar="N",
-                   help="beam elements per side (default 64, as every command: k_v converged to 0.1 %% at "
-                   "900 N)")
+                   help="beam elements per side (default 64, Richardson-extrapolated from 32/64: k_v within "
+                   "0.002 %% of mesh-converged; a given N is solved as given unless --extrapolate)")
     p.add_argument("--model", choices=MODELS, default="quarter",
                    help="symmetric quarter model (default, as every command) or all four sides")
-    p.add_argument("--extrapolate", action="store_true",
-                   help="Richardson extrapolation over two meshes (N/2 and N elements per side, order 2): "
-                   "mesh-converged numbers at 1.5 times the cost, with an error estimate per load")
+    p.add_argument("--extrapolate", action=argparse.BooleanOptionalAction, default=None,
+                   help="Richardson extrapolation over two meshes (N/2 and N elements per side, order 2; a "
+                   "third, N/4, for the error estimate per load): default on at the default mesh, off with "
+                   "--elements-per-side; --no-extrapolate: one plain mesh, no estimate")
     add_min_safety_factor(p)
     add_fatigue_options(p)
     add_corner_offsets(p)

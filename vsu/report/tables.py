@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..paths import display_path
-from ..records import dense_columns, points_columns
+from ..records import dense_columns, model_columns, points_columns
 from ..units import from_si
 from .column_groups import group_order
 from .csvfile import FLOAT_FORMAT, Table, write_table
@@ -62,7 +62,8 @@ def characterisation_dense_table(res) -> Table:
 
 _POINTS = ["variant", "force_N", "elongation_mm", "stiffness_N_per_m", "eq1_stiffness_N_per_m",
            "deviation_from_eq1_percent", "fit_stiffness_N_per_m", "max_stress_MPa", "safety_factor",
-           "meets_safety_factor", "corner_offsets"]
+           "meets_safety_factor", "corner_offsets", "width_model", "elements_per_side", "discretisation",
+           "stiffness_error_estimate_N_per_m"]
 
 
 def points_table(variants, law) -> Table:
@@ -71,7 +72,8 @@ def points_table(variants, law) -> Table:
     Columns: variant, force_N, elongation_mm, stiffness_N_per_m, eq1_stiffness_N_per_m,
     deviation_from_eq1_percent, fit_stiffness_N_per_m, max_stress_MPa, safety_factor, meets_safety_factor
     (at this load, against the comparison's required safety factor), corner_offsets (the beam model's
-    rule).
+    rule), and the model (:func:`vsu.records.model_columns`): width_model, elements_per_side, discretisation,
+    stiffness_error_estimate_N_per_m.
     """
     parts = []
     for v in variants:
@@ -84,19 +86,21 @@ def points_table(variants, law) -> Table:
             "fit_stiffness_N_per_m": r.law.stiffness(t), "max_stress_MPa": from_si(r.max_stress_Pa, "MPa"),
             "safety_factor": r.safety_factor,
             "meets_safety_factor": r.safety_factor >= r.required_safety_factor,
-            "corner_offsets": [r.corner_offsets.rule] * t.size,
+            "corner_offsets": [r.corner_offsets.rule] * t.size, **model_columns(r),
         }))
     return Table.concat(parts, _POINTS)
 
 
-_DENSE = ["variant", "force_N", "elongation_mm", "stiffness_N_per_m", "max_stress_MPa", "safety_factor"]
+_DENSE = ["variant", "force_N", "elongation_mm", "stiffness_N_per_m", "max_stress_MPa", "safety_factor",
+          "width_model", "elements_per_side", "discretisation"]
 
 
 def dense_table(variants) -> Table:
     """Each accepted variant on its dense curve from 0 to t_max (long format).
 
     Columns: variant, force_N, elongation_mm, stiffness_N_per_m, max_stress_MPa, safety_factor (empty at
-    zero load, where there is no stress).
+    zero load, where there is no stress), width_model, elements_per_side, discretisation
+    (:func:`vsu.records.model_columns`).
     """
     parts = []
     for v in variants:
@@ -106,6 +110,7 @@ def dense_table(variants) -> Table:
             "elongation_mm": from_si(r.dense_elongation_m, "mm"),
             "stiffness_N_per_m": r.dense_stiffness_N_per_m,
             "max_stress_MPa": from_si(r.dense_max_stress_Pa, "MPa"), "safety_factor": r.dense_safety_factor,
+            **model_columns(r, dense=True),
         }))
     return Table.concat(parts, _DENSE)
 

@@ -75,12 +75,17 @@ def characterisation_text(res, ref) -> str:
         f"(E' = {from_si(res.effective_modulus_Pa, 'GPa'):.4g} GPa)",
         offsets_text(res.corner_offsets),
         ("width model plate-strip: k and delta of the part, free edges (Searle / Ashwell plate strip)"
-         if res.width_model == "plate-strip" else "width model none: the plane-strain beam"),
+         if res.width_model == "plate-strip" else f"width model {res.model_name}: the plane-strain beam"),
     ]
     ext = res.extrapolation
     if ext is not None:
-        lines.append(f"Richardson-extrapolated (order {ext.order}) from {ext.elements_per_side[0]} and "
-                     f"{ext.elements_per_side[1]} elements per side; +/-: its error estimate of k_v")
+        err = 100 * res.stiffness_error_estimate_N_per_m / res.stiffness_N_per_m
+        lines.append(wrap(f"discretisation: Richardson-extrapolated (order {ext.order}) from "
+                          f"{ext.elements_per_side[0]} and {ext.elements_per_side[1]} elements per side; "
+                          f"+/-: the error estimate of k_v, at most {err.max():.4f} % ({ext.estimate})"))
+    else:
+        lines.append(f"discretisation: one mesh of {res.elements_per_side} elements per side, not "
+                     "extrapolated: no error estimate (--extrapolate gives one)")
     lines.append("")
     err = res.errors_against(ref)
     req = res.required_safety_factor

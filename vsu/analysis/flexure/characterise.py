@@ -45,7 +45,7 @@ from .fit import (
 from .law import QuadraticLaw
 from .levels import load_grids
 from .result import CharacterisationResult, Curve, safety_factor
-from .richardson import ORDER, Extrapolation, richardson
+from .richardson import ORDER, Extrapolation, remainder_error, richardson
 from .width import (
     DEFAULT_TOLERANCE,
     WIDTH_MODELS,
@@ -105,10 +105,13 @@ class _Path:
     #: the width model's (plane-strain k and delta, k and delta ratios, Searle beta) at the report loads,
     #: its iterations and seconds; None without it
     width: tuple | None = None
+    #: the width model's k and delta ratios at every solved level (for the other meshes of an
+    #: extrapolation), or None
+    ratios: tuple | None = None
 
 
 def _solve_path(design: Design, mesh: TopologyMesh, loads: tuple[float, ...], t_max: float, dense_points: int,
-                progress: Callable[[float], None] | None, width: bool = False) -> _Path:
+                progress: Callable[[float], None] | None, width: bool | tuple = False) -> _Path:
     """Solve the load levels of one mesh and read the report loads and the dense curve off them.
 
     The solved levels are the report loads and :func:`vsu.analysis.flexure.levels.base_levels` (or the dense
@@ -116,41 +119,22 @@ def _solve_path(design: Design, mesh: TopologyMesh, loads: tuple[float, ...], t_
     itself when it is no larger); the dense curve is interpolated from the base levels only, so that it
     does not depend on how the report loads are spaced: delta by quintic Hermite interpolation (value,
     slope 1/k_v, curvature -k_v'/k_v^2), k_v and the element forces by cubic splines (the peak stress is
-    then taken at every dense point from the interpolated forces).
+    then taken at every dense point from the interpolated forces). ``width``: True solves the width
+    model's ratios on this mesh, a (k ratios, delta ratios) pair at every level applies those.
     """
     grids = load_grids(loads, t_max, dense_points)
     levels = grids.levels
-    contact = mesh.contact()
-
-    def _progress(state: State) -> None:
-        progress(state.load_factor)
-
-    events = stop_events(contact)  # the topology's contact, then instability
-    t0 = time.perf_counter()
-    try:
-        res = solve_load_control(mesh.model, levels, condense_dofs=mesh.condense_dofs, events=events,
-                                 callback=None if progress is None else _progress)
-    except ConvergenceError as exc:
-        raise NoConvergenceError(
-            f"{design.name}: the FE solve did not converge beyond t = {exc.last_converged_load:.6g} N "
-            f"(requested up to {t_max:.6g} N): {exc}") from exc
-    except ModelError as exc:
-        if exc.field != "supports":  # pragma: no cover - build_mesh makes valid models
-            raise
-        raise singular_at_zero_load(design, mesh.elements_per_side) from exc
-    except FemError as exc:
-        raise AnalysisError(f"{design.name}: FE solve failed: {exc}") from exc
-    if res.status == "event":
-        raise event_error(contact, res.event_name, res.event_state)
-    seconds = time.perf_counter() - t0
+    res, seconds = _solve_levels(design, mesh, levels, t_max, progress)
 
     k_all = mesh.stiffnesses(res.condensed)
     u_all = res.u
     d_all = mesh.elongations(u_all)
     idx = grids.loads_idx
-    wd = None
-    if width:  # the part's k and delta: the strip's ratios at every solved level, before the dense curve
-        k_all, d_all, wd = _with_width(design, mesh, levels, idx, k_all, d_all)
+    wd = ratios = None
+    if width is True:  # the part's k and delta: the strip's ratios at every solved level, before the dense
+        k_all, d_all, wd, ratios = _with_width(design, mesh, levels, idx, k_all, d_all)  # curve
+    elif width:  # another mesh's ratios (mesh-insensitive: docs/discretisation.md)
+        k_all, d_all = k_all * width[0], d_all * width[1]
     q_all = res.q
     N, M1, M2 = (np.ascontiguousarray(q_all[:, :, i]) for i in range(3))
     stress_el = mesh.peak_stress(N, M1, M2)  # (levels, m)
@@ -185,55 +169,100 @@ def _solve_path(design: Design, mesh: TopologyMesh, loads: tuple[float, ...], t_
         log.info("%s: %d levels, %d increments, %d iterations in %.1f ms", design.name, levels.size,
                  res.increments, res.iterations.sum(), from_si(seconds, "ms"))
     return _Path(mesh, k_all[idx], d_all[idx], s_all[idx], stress_el[idx], shapes, dense_d, dense_k, dense_s,
-                 float(k_all[0]), energy, solver, wd)
+                 float(k_all[0]), energy, solver, wd, ratios)
+
+
+def _solve_levels(design: Design, mesh: TopologyMesh, levels, t_max: float, progress):
+    """The FE solve of ``mesh`` through ``levels``, solver trouble as the product's errors; (result,
+    seconds)."""
+    contact = mesh.contact()
+
+    def _progress(state: State) -> None:
+        progress(state.load_factor)
+
+    events = stop_events(contact)  # the topology's contact, then instability
+    t0 = time.perf_counter()
+    try:
+        res = solve_load_control(mesh.model, levels, condense_dofs=mesh.condense_dofs, events=events,
+                                 callback=None if progress is None else _progress)
+    except ConvergenceError as exc:
+        raise NoConvergenceError(
+            f"{design.name}: the FE solve did not converge beyond t = {exc.last_converged_load:.6g} N "
+            f"(requested up to {t_max:.6g} N): {exc}") from exc
+    except ModelError as exc:
+        if exc.field != "supports":  # pragma: no cover - build_mesh makes valid models
+            raise
+        raise singular_at_zero_load(design, mesh.elements_per_side) from exc
+    except FemError as exc:
+        raise AnalysisError(f"{design.name}: FE solve failed: {exc}") from exc
+    if res.status == "event":
+        raise event_error(contact, res.event_name, res.event_state)
+    return res, time.perf_counter() - t0
 
 
 def _with_width(design: Design, mesh: TopologyMesh, levels, idx, k_all, d_all):
-    """k and delta at every solved level with the plate strip's ratios, and the width data of the report
-    loads ``idx`` for :class:`_Path`."""
+    """k and delta at every solved level with the plate strip's ratios, the width data of the report
+    loads ``idx`` for :class:`_Path`, and the ratios at every level."""
     tw = time.perf_counter()
     wmesh = build_mesh(design, mesh.elements_per_side, "quarter")  # the strip's beam: the quarter model
     kr, dr, beta, its = width_ratios_on_levels(design, wmesh, levels, float(levels[idx].min()))
     wd = (k_all[idx].copy(), d_all[idx].copy(), kr[idx], dr[idx], beta[idx], its, time.perf_counter() - tw)
-    return k_all * kr, d_all * dr, wd
+    return k_all * kr, d_all * dr, wd, (kr, dr)
 
 
-def _extrapolated(coarse: _Path, fine: _Path) -> tuple[_Path, Extrapolation]:
-    """The fine path with every quantity Richardson-extrapolated from the coarse one (shapes and the
-    stress profile along the side stay the fine mesh's)."""
-    out = {}
-    errors = {}
-    for f in ("k_req", "d_req", "s_req", "dense_d", "dense_k", "dense_s", "k0", "energy"):
+_EXTRAPOLATED = ("k_req", "d_req", "s_req", "dense_d", "dense_k", "dense_s", "k0", "energy")
+
+
+def _extrapolated(paths: list[_Path]) -> tuple[_Path, Extrapolation]:
+    """The finest path with every quantity Richardson-extrapolated from the next coarser one (shapes and
+    the stress profile along the side stay the finest mesh's); with three nested paths the coarsest gives
+    the error estimates (:func:`~vsu.analysis.flexure.richardson.remainder_error`)."""
+    coarse, fine = paths[-2], paths[-1]
+    out, errors = {}, {}
+    for f in _EXTRAPOLATED:
         out[f], errors[f] = richardson(getattr(coarse, f), getattr(fine, f))
-    solver = {k: fine.solver[k] + coarse.solver[k] for k in ("increments", "iterations", "cuts", "levels")}
-    solver["seconds"] = round(fine.solver["seconds"] + coarse.solver["seconds"], 6)
-    solver["all_stable"] = fine.solver["all_stable"] and coarse.solver["all_stable"]
-    solver["meshes"] = [coarse.mesh.elements_per_side, fine.mesh.elements_per_side]
-    path = dataclasses.replace(fine, solver=solver, **out)
+    third = None
+    if len(paths) == 3:
+        third = paths[0].mesh.elements_per_side
+        for f in ("k_req", "d_req", "s_req"):
+            errors[f] = remainder_error(richardson(getattr(paths[0], f), getattr(coarse, f))[0], out[f])
+    solver = {k: sum(p.solver[k] for p in paths) for k in ("increments", "iterations", "cuts", "levels")}
+    solver["seconds"] = round(sum(p.solver["seconds"] for p in paths), 6)
+    solver["all_stable"] = all(p.solver["all_stable"] for p in paths)
+    solver["meshes"] = [p.mesh.elements_per_side for p in paths]
+    width = fine.width
+    if width is not None:  # the plane-strain k and delta extrapolated too (the ratios are the fine mesh's)
+        width = (out["k_req"] / width[2], out["d_req"] / width[3], *width[2:])
+    path = dataclasses.replace(fine, solver=solver, width=width, **out)
     ext = Extrapolation(ORDER, (coarse.mesh.elements_per_side, fine.mesh.elements_per_side),
-                        errors["k_req"], errors["d_req"], errors["s_req"])
+                        errors["k_req"], errors["d_req"], errors["s_req"], third)
     return path, ext
 
 
 def _solve_meshes(design, loads, t_max, elements_per_side, model, dense_points, progress, extrapolate,
                   width) -> tuple[_Path, Extrapolation | None]:
     """The path of the requested mesh, or with ``extrapolate`` the Richardson extrapolation of it and the
-    mesh of half its density."""
-    if extrapolate:
-        n = check_elements_per_side(elements_per_side)
-        n = DEFAULT_ELEMENTS_PER_SIDE if n is None else n
-        if n % 2 or n < 4:
-            raise InputError("elements_per_side", n, "an even number >= 4 (Richardson extrapolation halves "
-                             "it for the coarse mesh)")
-        check_model(model)
-        s_coarse = side_stations(design, n // 2)
-        coarse = _solve_path(design, build_mesh(design, kind=model, stations=s_coarse), loads, t_max,
-                             dense_points, progress, width)
-        fine = _solve_path(design, build_mesh(design, kind=model, stations=bisect_stations(s_coarse)),
-                           loads, t_max, dense_points, progress, width)
-        return _extrapolated(coarse, fine)
-    return _solve_path(design, build_mesh(design, elements_per_side, model), loads, t_max, dense_points,
-                       progress, width), None
+    mesh of half its density, with a quarter of its density for the error estimate when that divides it
+    (the width model's ratios are solved on the finest mesh only, and applied to the others)."""
+    if not extrapolate:
+        return _solve_path(design, build_mesh(design, elements_per_side, model), loads, t_max, dense_points,
+                           progress, width), None
+    n = check_elements_per_side(elements_per_side)
+    n = DEFAULT_ELEMENTS_PER_SIDE if n is None else n
+    if n % 2 or n < 4:
+        raise InputError("elements_per_side", n, "an even number >= 4 (Richardson extrapolation halves it "
+                         "for the coarse mesh; without --extrapolate, extrapolate=True: one plain mesh)")
+    check_model(model)
+    stations = [side_stations(design, n // 4)] if n % 4 == 0 else []  # nested: n / 4 (the estimate's),
+    if not stations or 4 * (stations[0].size - 1) != n:  # n / 2, n (a very coarse mesh may get a node
+        stations = [side_stations(design, n // 2)]  # more at a taper end: then two meshes only)
+    while len(stations) < 3 and 2 * (stations[-1].size - 1) <= n:
+        stations.append(bisect_stations(stations[-1]))
+    fine = _solve_path(design, build_mesh(design, kind=model, stations=stations[-1]), loads, t_max,
+                       dense_points, progress, width)
+    others = [_solve_path(design, build_mesh(design, kind=model, stations=s), loads, t_max, dense_points,
+                          progress, fine.ratios if width else False) for s in stations[:-1]]
+    return _extrapolated([*others, fine])
 
 
 def _width_plan(design: Design, width_model: str | None) -> tuple[bool, str | None]:
@@ -262,7 +291,7 @@ def _width_of(design: Design, loads, width: tuple) -> WidthCorrection:
 def characterise(design: Design | str | os.PathLike, loads_N: Sequence[float] | None = None,
                  elements_per_side: int | None = None, *, model: str = "quarter",
                  t_max_N: float | None = None, dense_points: int = DENSE_POINTS, solid: bool = True,
-                 extrapolate: bool = False,
+                 extrapolate: bool | None = None,
                  progress: Callable[[float], None] | None = None,
                  min_safety_factor: float | None = None,
                  width_model: str | None = None) -> CharacterisationResult:
@@ -287,13 +316,18 @@ def characterise(design: Design | str | os.PathLike, loads_N: Sequence[float] | 
         Points of the dense curve from 0 to t_max.
     solid : bool
         Also report the solid's volume, mass and envelope (exact, from the profile; no mesh is built).
-    extrapolate : bool
-        Richardson extrapolation (:mod:`vsu.analysis.flexure.richardson`, order 2): solve a mesh of half the
-        density too (every element of which the requested mesh bisects) and extrapolate every number to
-        h -> 0; :attr:`CharacterisationResult.extrapolation` holds the error estimates. Costs about 1.5 times
-        a plain characterisation; ``elements_per_side`` must be even (>= 4).
+    extrapolate : bool, optional
+        Richardson extrapolation (:mod:`vsu.analysis.flexure.richardson`, order 2; default: on at the
+        default mesh, off when ``elements_per_side`` is given, which is then solved as given): solve a mesh of
+        half the density too (every element of which the requested mesh bisects) and extrapolate every
+        number to h -> 0, and one of a quarter of the density for the error estimates
+        (:attr:`CharacterisationResult.extrapolation`; when 4 divides ``elements_per_side``, else the fine
+        mesh's own error). At the default 64 elements per side k_v is within 0.002 % of mesh-converged on
+        the shipped designs (docs/discretisation.md); the width model's ratios are solved on the finest mesh
+        only, so the part model costs about 1.1 times one plain mesh. ``elements_per_side`` must be even
+        (>= 4); False: the plain mesh, no estimate.
     progress : callable, optional
-        Called with each converged load [N] (of both meshes when extrapolating).
+        Called with each converged load [N] (of every mesh when extrapolating).
     min_safety_factor : float, optional
         The safety factor against yield the design must reach (default
         :data:`~vsu.analysis.strength.safety.DEFAULT_MIN_SAFETY_FACTOR`, 1.0); a result below it says so in
@@ -313,6 +347,7 @@ def characterise(design: Design | str | os.PathLike, loads_N: Sequence[float] | 
         singular, or the sides collide.
     """
     design = as_design(design)
+    extrapolate = elements_per_side is None if extrapolate is None else bool(extrapolate)
     loads = check_loads(PAPER_LOADS_N if loads_N is None else loads_N)
     required = check_min_safety_factor(min_safety_factor)
     t_max = _check_curve(loads, t_max_N, dense_points)

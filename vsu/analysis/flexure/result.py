@@ -226,6 +226,36 @@ class CharacterisationResult:
         return relative_errors(self.force_N, self.stiffness_N_per_m, law)
 
     @property
+    def discretisation(self) -> str:
+        """The discretisation in words, e.g. ``"64 elements per side, Richardson-extrapolated from 32/64
+        (error estimate from 16)"``; one mesh: ``"64 elements per side, one mesh (not extrapolated: no
+        error estimate)"``."""
+        n, ext = self.elements_per_side, self.extrapolation
+        if ext is None:
+            return f"{n} elements per side, one mesh (not extrapolated: no error estimate)"
+        c, f = ext.elements_per_side
+        third = ext.estimate_elements_per_side
+        how = f"error estimate from {third}" if third is not None else "error bound: the fine mesh's error"
+        return f"{n} elements per side, Richardson-extrapolated from {c}/{f} ({how})"
+
+    @property
+    def stiffness_error_estimate_N_per_m(self) -> np.ndarray:
+        """The discretisation error estimate of k_v at the requested loads [N/m] (of the beam: the width
+        model's ratios are solved on the finest mesh); NaN without extrapolation."""
+        if self.extrapolation is None:
+            return np.full(self.force_N.shape, np.nan)
+        return np.asarray(self.extrapolation.stiffness_error_N_per_m, dtype=float)
+
+    @property
+    def model_name(self) -> str:
+        """The model k and delta come from: ``"plate-strip"``, ``"none"``, or ``"none (outside the plate-strip
+        range: ...)"`` when the width model was asked for and the design lies outside its range."""
+        if self.width_model == "none" and self.width_warning:
+            _, sep, band = self.width_warning.partition("the part's k may lie ")
+            return f"none (outside the plate-strip range{': ' + sep + band if sep else ''})"
+        return self.width_model
+
+    @property
     def dense_safety_factor(self) -> np.ndarray:
         """Safety factor against yield on the dense curve, shape (d,) [-] (inf at zero load)."""
         return safety_factor(self.design.material.yield_strength_Pa, self.dense_max_stress_Pa)

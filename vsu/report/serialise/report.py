@@ -12,7 +12,7 @@ from ...units import from_si
 from ..decision import recommendation_dict
 from ..part_summary import part_dict
 from .base import finite_or_none, to_dict
-from .results import offsets_dict
+from .results import discretisation_dict, offsets_dict
 
 __all__ = ["summary_dict"]
 
@@ -72,6 +72,8 @@ def summary_dict(study: Study, files: list[str]) -> dict:
             **offsets_dict(ref.result.corner_offsets),
         },
         "corner_offsets": {v.label: v.design.corner_offsets for v in comp.accepted},
+        "model": {v.label: {"width_model": v.result.model_name,
+                            "discretisation": discretisation_dict(v.result)} for v in comp.accepted},
         "safety": {
             "required_safety_factor": comp.min_safety_factor,
             "below_it": [v.label for v in comp.failing],

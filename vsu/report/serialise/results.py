@@ -19,7 +19,7 @@ from ...design.schema import as_written, design_to_dict
 from ...units import from_si
 from .base import finite_or_none, to_dict
 
-__all__ = ["metrics_row", "metrics_columns", "offsets_dict"]
+__all__ = ["metrics_row", "metrics_columns", "offsets_dict", "discretisation_dict"]
 
 
 # ------------------------------------------------------------------------------------------ design, law
@@ -118,6 +118,9 @@ def _(res: CharacterisationResult, eq1: QuadraticLaw | None = None, written=None
     if res.max_normal_stress_Pa is not None:  # the fibre stress the von Mises stress is derived from
         for p, s in zip(pts, res.max_normal_stress_Pa, strict=True):
             p["max_normal_stress_MPa"] = float(from_si(s, "MPa"))
+    if res.extrapolation is not None:  # the discretisation error estimate at each load
+        for p, e in zip(pts, res.stiffness_error_estimate_N_per_m, strict=True):
+            p["stiffness_error_estimate_N_per_m"] = float(e)
     out = {
         "design": to_dict(res.design),
         "model": res.model,
@@ -127,6 +130,8 @@ def _(res: CharacterisationResult, eq1: QuadraticLaw | None = None, written=None
         "effective_modulus_GPa": from_si(res.effective_modulus_Pa, "GPa"),
         **offsets_dict(res.corner_offsets),
         "width_model": res.width_model,
+        "model_name": res.model_name,
+        "discretisation": discretisation_dict(res),
         "points": pts,
         "fit": to_dict(res.fit),
         "linearity": to_dict(res.linearity),
@@ -154,10 +159,25 @@ def _(res: CharacterisationResult, eq1: QuadraticLaw | None = None, written=None
     return out
 
 
+def discretisation_dict(res) -> dict:
+    """The discretisation of a characterisation: the mesh, whether extrapolated, how, and the error estimate
+    of k_v at each requested load (None without extrapolation)."""
+    ext = res.extrapolation
+    err = res.stiffness_error_estimate_N_per_m
+    return {"text": res.discretisation, "elements_per_side": res.elements_per_side,
+            "extrapolated": ext is not None,
+            "meshes": list(res.solver.get("meshes", [res.elements_per_side])),
+            "estimate": None if ext is None else ext.estimate,
+            "stiffness_error_estimate_N_per_m": None if ext is None else [float(e) for e in err],
+            "stiffness_error_estimate_percent": None if ext is None else [
+                float(100 * e / k) for e, k in zip(err, res.stiffness_N_per_m, strict=True)]}
+
+
 @to_dict.register
 def _(ext: Extrapolation) -> dict:
     """How an extrapolated characterisation was obtained, and its error estimate at each load."""
     return {"method": "richardson", "order": ext.order, "elements_per_side": list(ext.elements_per_side),
+            "estimate_elements_per_side": ext.estimate_elements_per_side, "estimate": ext.estimate,
             "stiffness_error_N_per_m": [float(e) for e in ext.stiffness_error_N_per_m],
             "elongation_error_mm": [float(from_si(e, "mm")) for e in ext.elongation_error_m],
             "max_stress_error_MPa": [float(from_si(e, "MPa")) for e in ext.max_stress_error_Pa]}
