@@ -16,7 +16,10 @@ import sys
 
 import numpy as np
 import pytest
+from ccx_stored import check_design, stored, stored_runner
+from cli_helpers import run
 
+import vsu.analysis.continuum.validate as validate_module
 from vsu.analysis.continuum.ccx import ccx_available, run_ccx_job
 from vsu.analysis.continuum.run import run_continuum
 from vsu.analysis.continuum.stress import read_frd, stress_frame
@@ -216,17 +219,25 @@ def test_validate_bad_input_is_exit_2(args, needle, tmp_path):
     assert len(done.stderr.strip().splitlines()) == 1
 
 
-@needs_ccx
-@pytest.mark.ccx
-def test_the_full_beam_model_matches_the_3d_part():
+def test_the_full_beam_model_matches_the_3d_part(monkeypatch, capsys):
     """Issue 12's end-to-end check: the beam model with its rigid corner offsets and the plate-strip width
     model against the 3D C3D20R continuum of the actual part (fillets, free edges) at 100, 500 and 900 N.
     Measured at nine loads: within 0.08 % in k and 0.16 % in elongation; without the width model the
-    difference is -0.2 % at 100 N and +0.6 % at 500 N (the width effect no 2D model has)."""
-    done = _vsu("validate", REFERENCE, "--continuum", "3d", "--loads", "100,500,900", "--width-model",
-                "plate-strip", "--tolerance", "0.25", "--json")
-    assert done.returncode == 0, done.stderr
-    doc = json.loads(done.stdout)
+    difference is -0.2 % at 100 N and +0.6 % at 500 N (the width effect no 2D model has).
+
+    The continuum is ccx's stored run of this very deck (tests/data/ccx_run_3d_coarse.json, written by
+    tests/ccx_stored.py; a live ccx run costs a minute of CI): ``vsu validate`` runs in-process with that
+    run in place of ccx, everything else (the beam model, the width model, the comparison, the JSON) live.
+    The 3D pipeline itself runs live in test_3d_free_edges_against_2d."""
+    check_design("3d_coarse", load_design(REFERENCE))
+    monkeypatch.setattr(validate_module, "run_continuum", stored_runner("3d_coarse"))
+    status, out, err = run(["validate", REFERENCE, "--continuum", "3d", "--loads", "100,500,900",
+                            "--width-model", "plate-strip", "--tolerance", "0.25", "--json"], capsys)
+    assert status == 0, err
+    doc = json.loads(out)
     assert doc["beam"]["width_model"] == "plate-strip" and doc["beam"]["corner_offsets"] == "root"
+    assert doc["element"] == "C3D20R" and doc["n_elements"] == stored("3d_coarse")["n_elements"]
+    k_ccx = [p["continuum_stiffness_N_per_m"] for p in doc["points"]]
+    assert k_ccx == pytest.approx(stored("3d_coarse")["stiffness_N_per_m"], rel=1e-12)
     dk = [p["stiffness_difference_percent"] for p in doc["points"]]
     assert max(abs(x) for x in dk) < 0.15, dk

@@ -5,6 +5,7 @@ Skipped when ccx is not installed (`.ci/run` installs Debian's calculix-ccx when
 
 import numpy as np
 import pytest
+from ccx_stored import check_design, stored_runner
 
 from vsu.analysis.continuum import ccx as export
 from vsu.analysis.flexure.characterise import characterise
@@ -30,10 +31,16 @@ def test_elongation_matches_calculix_through_900_N(tmp_path):
     assert np.allclose(sec_ours, sec_ccx, rtol=5e-3)
 
 
-def test_report_ccx_check_of_the_reference():
-    """vsu report --ccx: a coarse deck of the reference, and one line on how closely ccx agrees."""
+def test_report_ccx_check_of_the_reference(monkeypatch):
+    """vsu report --ccx: a coarse deck of the reference, and one line on how closely ccx agrees (ccx run
+    live); the 2D continuum validation page from ccx's stored run of the same deck
+    (tests/data/ccx_run_2d_coarse_stress.json: a live run costs some 20 s of CI, and
+    tests/test_continuum.py runs validate's 2D pipeline live)."""
+    import vsu.analysis.continuum.validate as validate_module
     from vsu.analysis.studies.study import StudySettings, run_study
 
+    check_design("2d_coarse_stress", load_design(data_path("designs", "reference.toml")))
+    monkeypatch.setattr(validate_module, "run_continuum", stored_runner("2d_coarse_stress"))
     study = run_study([], settings=StudySettings(elements_per_side=32, ccx=True))
     assert study.ccx is not None and study.ccx.loads_N == (100.0, 500.0, 900.0)
     assert study.ccx.max_rel_difference < 5e-3

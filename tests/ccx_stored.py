@@ -1,0 +1,92 @@
+"""Stored CalculiX continuum runs of the reference design (not a test module): what ccx computed, so that a
+test comparing the beam model with the continuum need not pay for a live ccx run each time (the live
+pipeline, deck -> ccx -> .dat/.frd -> k and stresses, is run by the cheap tests of tests/test_continuum.py:
+2D and 3D). ``python tests/ccx_stored.py`` re-runs ccx and rewrites tests/data/ccx_run_*.json.
+
+:func:`stored_runner` replaces :func:`vsu.analysis.continuum.validate.run_continuum` by one that returns the
+stored run for the deck asked for; a deck other than the stored one (model, mesh, loads, design) fails
+loudly, saying to re-run this script.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from vsu.analysis.continuum.run import ContinuumRun, run_continuum
+from vsu.design import design_to_dict, load_design
+from vsu.design.rhombus.continuum_deck import continuum_deck
+from vsu.paths import data_path
+
+DATA = Path(__file__).parent / "data"
+#: name -> (model, mesh, loads [N], with stresses): the runs stored
+RUNS = {"3d_coarse": ("3d", "coarse", (100.0, 500.0, 900.0), False),
+        "2d_coarse_stress": ("2d", "coarse", (100.0, 500.0, 900.0), True)}
+
+
+def stored(name: str) -> dict:
+    return json.loads((DATA / f"ccx_run_{name}.json").read_text())
+
+
+def stored_runner(name: str):
+    """A stand-in for ``run_continuum(deck, ...)`` returning the stored run ``name`` (checked to be of the
+    same model, mesh, loads and design as ``deck``)."""
+    doc = stored(name)
+
+    def run(deck, **_):
+        got = (deck.model, deck.mesh_name, [float(t) for t in deck.schedule.loads_N], deck.n_elements)
+        want = (doc["model"], doc["mesh"], doc["loads_N"], doc["n_elements"])
+        assert got == want, f"the stored ccx run {name} is of {want}, not {got}: python tests/ccx_stored.py"
+        peaks = None
+        if doc["peaks_Pa"] is not None:
+            peaks = {c: tuple(np.array(x) for x in v) for c, v in doc["peaks_Pa"].items()}
+        return ContinuumRun(deck, np.array(doc["steps_N"]), np.array(doc["step_elongation_m"]),
+                            np.array(doc["loads_N"]), np.array(doc["elongation_m"]),
+                            np.array(doc["stiffness_N_per_m"]), peaks, np.array(doc["notch_roots_m"]),
+                            doc["mid_side_s"], doc["ccx_seconds"])
+
+    return run
+
+
+def check_design(name: str, design) -> None:
+    """The stored run's design is ``design`` (else re-run ccx)."""
+    assert stored(name)["design"] == json.loads(json.dumps(design_to_dict(design))), \
+        f"the reference design changed since the stored ccx run {name}: python tests/ccx_stored.py"
+
+
+def _write(name: str) -> None:
+    model, mesh, loads, stress = RUNS[name]
+    design = load_design(data_path("designs", "reference.toml"))
+    deck = continuum_deck(design, model, mesh, list(loads), stress=stress)
+    run = run_continuum(deck)
+    git = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout
+    ccx = subprocess.run(["ccx", "-v"], capture_output=True, text=True).stdout.split()[-1]
+    at = ",".join(f"{t:g}" for t in loads)
+    about = (f"CalculiX {ccx} (ccx) {model} continuum of data/designs/reference.toml at {git.strip()}: "
+             f"{deck.n_elements} {deck.element}, {mesh} mesh, NLGEOM, {len(deck.schedule.steps_N)} load "
+             "steps; "
+             f"the deck is `vsu export data/designs/reference.toml --format inp --continuum {model} --mesh "
+             f"{mesh} --loads {at}` (its sha256 below), the run vsu.analysis.continuum.run.run_continuum (as "
+             "`vsu validate` runs it): the AC elongation at every step from ccx's .dat, k_v by its central "
+             "differences, the peak stresses from the .frd. Written by `python tests/ccx_stored.py`.")
+    peaks = None if run.peaks is None else {c: [np.asarray(x).tolist() for x in v]
+                                            for c, v in run.peaks.items()}
+    doc = {"about": about, "model": model, "mesh": mesh, "element": deck.element,
+           "n_elements": deck.n_elements,
+           "deck_sha256": hashlib.sha256(deck.text.encode()).hexdigest(),
+           "ccx_seconds": round(run.seconds, 1), "design": design_to_dict(design), "loads_N": list(loads),
+           "stiffness_N_per_m": run.stiffness_N_per_m.tolist(), "elongation_m": run.elongation_m.tolist(),
+           "steps_N": run.steps_N.tolist(), "step_elongation_m": np.asarray(run.step_elongation_m).tolist(),
+           "peaks_Pa": peaks, "notch_roots_m": np.asarray(run.notch_roots_m).tolist(),
+           "mid_side_s": run.mid_side_s}
+    (DATA / f"ccx_run_{name}.json").write_text(json.dumps(doc, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    for n in sys.argv[1:] or RUNS:
+        _write(n)
