@@ -17,7 +17,7 @@ import sys
 import numpy as np
 import pytest
 from ccx_stored import check_design, stored, stored_runner
-from cli_helpers import run
+from cli_helpers import one_line, run
 
 import vsu.analysis.continuum.validate as validate_module
 from vsu.analysis.continuum.ccx import ccx_available, run_ccx_job
@@ -134,8 +134,8 @@ def test_2d_mesh_refinement_converges():
 def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
     """The reference against the 2D continuum at 100..300 N. With the rigid corner offsets (the default) the
     beam is within 0.2 % of the part (issue 12: within 0.1 % of converged 2D runs), exit 0 at --tolerance 0.2;
-    without them (``--corner-offsets none``: no corner junction) about +1.3 % in k at 100 N, beyond 0.5 %:
-    exit 1."""
+    without them (``--corner-offsets none``: no corner junction; at 100..200 N, 6 load steps instead of 8)
+    about +1.3 % in k at 100 N, beyond 0.5 %: exit 1."""
     out = tmp_path / "v"
     done = _vsu("validate", REFERENCE, "--loads", "100:300:100", "--tolerance", "0.2", "--json", "--out",
                 str(out))
@@ -164,7 +164,7 @@ def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
     header = (out / "reference_validation_2d.csv").read_text().splitlines()[0]
     assert header.startswith("force_N,beam_stiffness_N_per_m,continuum_stiffness_N_per_m,")
     keep = tmp_path / "kept" / "ccx"
-    bad = _vsu("validate", REFERENCE, "--loads", "100:300:100", "--corner-offsets", "none",
+    bad = _vsu("validate", REFERENCE, "--loads", "100:200:50", "--corner-offsets", "none",
                "--keep", str(keep))
     assert bad.returncode == 1, bad.stderr
     assert {"vsu_deck.inp", "vsu_deck.frd", "vsu_deck.dat"} <= {q.name for q in keep.iterdir()}  # for CGX
@@ -212,11 +212,10 @@ def test_validate_without_ccx_is_exit_2_saying_how_to_install(tmp_path):
     (["--timeout", "0"], "--timeout"),
     (["--keep", REFERENCE], "--keep"),  # a file, not a folder
 ])
-def test_validate_bad_input_is_exit_2(args, needle, tmp_path):
-    done = _vsu("validate", REFERENCE, *args)
-    assert done.returncode == 2, done.stderr
-    assert needle in done.stderr and "Traceback" not in done.stderr
-    assert len(done.stderr.strip().splitlines()) == 1
+def test_validate_bad_input_is_exit_2(args, needle, capsys):
+    status, _, err = run(["validate", REFERENCE, *args], capsys)  # in-process: the CLI's own error boundary
+    assert status == 2, err
+    assert needle in err and one_line(err)
 
 
 def test_the_full_beam_model_matches_the_3d_part(monkeypatch, capsys):
