@@ -244,7 +244,7 @@ class PlateStrip:
         """
         out = np.empty(self.Xv.shape[0])
         code = strip_moment(self.arrays, self.work, np.ascontiguousarray(kappa_gauss, dtype=float),
-                            np.ascontiguousarray(kappa_eval, dtype=float), out)
+                            np.ascontiguousarray(kappa_eval, dtype=float), out, REFINE_RTOL)
         if code != CHOLESKY:
             self.reset()
             raise SingularStiffnessError("plate strip: the matrix is not positive definite")

@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from fem._jit import jit
-from fem.banded import CHOLESKY
+from fem.banded import CHOLESKY, LU
 from fem.refine import refined_solve_into
 from fem.solvers.newton import FIXED_LOAD, Control, Loading, newton_core
 
@@ -53,7 +53,7 @@ class StripArrays(NamedTuple):
     #: (m,) -D nu and E h at the evaluation points
     poisson_eval: np.ndarray
     eh_eval: np.ndarray
-    #: refinement of :func:`fem.refine.refined_solve`
+    #: refinement of :func:`fem.refine.refined_solve` (``rtol``: of a solve to be exact)
     max_steps: int
     rtol: float
     rate: float
@@ -74,7 +74,8 @@ class StripWork(NamedTuple):
 class BeamLoads(NamedTuple):
     """The beam of the fixed point: the tension's load on the equations ``F_t`` (n_eq,), the equations of
     each element's end rotations ``eq0, eq1`` (m,; -1 where supported), the prescribed pattern ``P_ref``
-    (empty: none), EI (m,) and Newton's tolerances."""
+    (empty: none), EI (m,), Newton's tolerances and ``count`` (int64, 2: Newton solves and residual
+    evaluations, added to)."""
 
     F_t: np.ndarray
     eq0: np.ndarray
@@ -85,6 +86,7 @@ class BeamLoads(NamedTuple):
     utol: float
     max_corrections: int
     min_rotation: float
+    count: np.ndarray
 
 
 @jit
@@ -98,12 +100,12 @@ def _csr_matvec(ptr, idx, val, x, y):
 
 
 @jit
-def strip_moment(sa, sw, kg, kappa, out):
+def strip_moment(sa, sw, kg, kappa, out, rtol):
     """Delta M [N m] at the evaluation points into ``out`` for the signed curvature ``kg`` at the x Gauss
     points and ``kappa`` at the evaluation points [1/m] (the strip of
     :class:`~vsu.analysis.flexure.strip.PlateStrip`: band and load assembled, solved by
-    :func:`fem.refine.refined_solve` on ``sw``'s last factor). Returns the factor code (CHOLESKY or the
-    failure of the factorisation; then ``out`` is meaningless)."""
+    :func:`fem.refine.refined_solve` on ``sw``'s last factor, refined to ``rtol``). Returns the factor code
+    (CHOLESKY or the failure of the factorisation; then ``out`` is meaningless)."""
     ng = kg.shape[0]
     kg2 = np.empty(ng)
     for g in range(ng):
@@ -123,7 +125,7 @@ def strip_moment(sa, sw, kg, kappa, out):
             rhs[i * ny + a] = px[i] * sa.fy[a]
     z = sw.z
     code, factorised, steps = refined_solve_into(sw.rows, sw.U, sw.state[0] != 0, rhs, z, sw.state[2] != 0,
-                                                 sa.max_steps, sa.rtol, sa.rate)
+                                                 sa.max_steps, rtol, sa.rate)
     sw.state[3] += steps
     sw.state[4] += 1
     if factorised:
@@ -161,9 +163,11 @@ def curvatures(q, EI, kappa):
 
 
 @jit
-def _beam_newton(arrays, bl, dm, it, work):
+def _beam_newton(arrays, bl, dm, it, work, max_corrections):
     """Newton of the beam under the tension and the element moments ``dm`` (nodal moments dm at each
-    element's first node, -dm at its second) from the iterate ``it`` (in place). Returns converged."""
+    element's first node, -dm at its second) from the iterate ``it`` (in place), at most
+    ``max_corrections`` corrections. Returns (converged, usable: the last iterate's residual finite and
+    its tangent factorised)."""
     F = bl.F_t.copy()
     for e in range(dm.shape[0]):
         if bl.eq0[e] >= 0:
@@ -174,28 +178,35 @@ def _beam_newton(arrays, bl, dm, it, work):
     s = 0.0
     for i in range(F.shape[0]):
         s += F[i] * F[i]
-    ctl = Control(FIXED_LOAD, 1.0, 0.0, 0.0, 0.0, F[:0], bl.rtol, bl.utol, bl.max_corrections,
-                  bl.min_rotation)
-    converged, _, _, _, _, _, _ = newton_core(arrays, Loading(F, np.sqrt(s), bl.P_ref), ctl, it, work)
-    return converged
+    ctl = Control(FIXED_LOAD, 1.0, 0.0, 0.0, 0.0, F[:0], bl.rtol, bl.utol, max_corrections, bl.min_rotation)
+    converged, _, evaluations, code, _, _, _ = newton_core(arrays, Loading(F, np.sqrt(s), bl.P_ref), ctl,
+                                                           it, work)
+    bl.count[0] += 1
+    bl.count[1] += evaluations
+    usable = np.isfinite(work.hist[evaluations - 1]) and (code == CHOLESKY or code == LU)
+    return converged, usable
 
 
 @jit
-def _strip_at(sa, sw, gauss_el, kappa, kg, out):
+def _strip_at(sa, sw, gauss_el, kappa, kg, out, rtol):
     """:func:`strip_moment` for the curvature ``kappa`` of every beam element (``gauss_el``: the element of
     each x Gauss point; ``kg`` its work array)."""
     for g in range(kg.shape[0]):
         kg[g] = kappa[gauss_el[g]]
-    return strip_moment(sa, sw, kg, kappa, out)
+    return strip_moment(sa, sw, kg, kappa, out, rtol)
 
 
 @jit
-def fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, tol, max_iter):
+def fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, tol, max_iter, inner):
     """The beam under its tension with the strip's Delta M, iterated to a fixed point from the iterate
     ``it`` and the element moments ``dm`` (both in place): beam, curvature, the strip's Delta M, until
-    Delta M changes by less than ``tol`` of the largest moment, then the beam once more (``gauss_el``: the
-    element of each of the strip's x Gauss points). ``work.q`` holds
-    the start's local forces when ``dm`` is to be the strip's at the start (``dm[0]`` nan).
+    Delta M changes by less than ``tol`` of the largest moment, then the beam once more, converged
+    (``gauss_el``: the element of each of the strip's x Gauss points). ``work.q`` holds the start's local
+    forces when ``dm`` is to be the strip's at the start (``dm[0]`` nan).
+
+    Inexact iterations: the beam's Newton is cut after ``inner`` corrections (0: converged) and the
+    strip's solve refined to 1e-3 of the last change of Delta M (not below its exact ``sa.rtol``; 1e-6
+    at the first): both errors vanish with the change, so the fixed point is the same.
 
     Returns ``(outcome, iterations)``: FP_CONVERGED, FP_BEAM_FAILED, FP_STRIP_SINGULAR or
     FP_NO_FIXED_POINT."""
@@ -203,21 +214,25 @@ def fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, tol, max_iter):
     kappa, new, kg = np.empty(m), np.empty(m), np.empty(gauss_el.shape[0])
     if np.isnan(dm[0]):
         curvatures(work.q, bl.EI, kappa)
-        if _strip_at(sa, sw, gauss_el, kappa, kg, dm) != CHOLESKY:
+        if _strip_at(sa, sw, gauss_el, kappa, kg, dm, sa.rtol) != CHOLESKY:
             return FP_STRIP_SINGULAR, 0
+    corrections = bl.max_corrections if inner <= 0 else min(inner, bl.max_corrections)
+    rtol = max(sa.rtol, 1e-6)
     for k in range(1, max_iter + 1):
-        if not _beam_newton(arrays, bl, dm, it, work):
+        _, usable = _beam_newton(arrays, bl, dm, it, work, corrections)
+        if not usable:
             return FP_BEAM_FAILED, k
         curvatures(work.q, bl.EI, kappa)
-        if _strip_at(sa, sw, gauss_el, kappa, kg, new) != CHOLESKY:
+        if _strip_at(sa, sw, gauss_el, kappa, kg, new, rtol) != CHOLESKY:
             return FP_STRIP_SINGULAR, k
         dmax, mmax = 0.0, 0.0
         for e in range(m):
             dmax = max(dmax, abs(new[e] - dm[e]))
             mmax = max(mmax, abs(bl.EI[e] * kappa[e]))
             dm[e] = new[e]
-        if dmax / max(mmax, 1e-300) <= tol:
-            if not _beam_newton(arrays, bl, dm, it, work):
-                return FP_BEAM_FAILED, k
-            return FP_CONVERGED, k
+        change = dmax / max(mmax, 1e-300)
+        if change <= tol:
+            converged, _ = _beam_newton(arrays, bl, dm, it, work, bl.max_corrections)
+            return (FP_CONVERGED if converged else FP_BEAM_FAILED), k
+        rtol = max(sa.rtol, 1e-3 * change)
     return FP_NO_FIXED_POINT, max_iter

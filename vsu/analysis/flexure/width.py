@@ -44,6 +44,8 @@ VALIDITY_TEXT = (f"plate-strip width model (Searle 1908, Ashwell 1950): within "
                  f"{VALIDITY['searle_beta'][1]:g}")
 #: the fixed point stops when Delta M changes by less than this fraction of the largest moment
 DEFAULT_TOLERANCE = 1e-6
+#: Newton corrections of the beam per iteration of the fixed point (its last solve converges; 0: each)
+INNER_CORRECTIONS = 1
 #: relative load step of the central differences of delta (the same stencil with and without the width)
 REL_STEP = 0.01
 #: the load, as a fraction of the smallest node, at which the ratios' limit at zero load is taken (the strip
@@ -174,6 +176,8 @@ class _Beam:
         self.elongation = mesh.elongations(np.eye(n).reshape(n, -1, 3))
         U, W, L, piv = factor_workspace(asm.n_eq, asm.bandwidth)
         tol = _TOLERANCES
+        #: Newton solves and residual evaluations of the fixed points
+        self.count = np.zeros(2, dtype=np.int64)
         self.work = Workspace(np.empty(n), np.empty((asm.n_eq, asm.bandwidth + 1)), np.empty((m, 3)),
                               np.empty(n if system.has_prescribed else 0), np.empty(asm.n_eq), U, W, L, piv,
                               np.empty(tol.max_iter + 1))
@@ -191,7 +195,7 @@ class _Beam:
         """The fixed point's beam under the tension t."""
         tol, system = _TOLERANCES, self.system
         return BeamLoads(system.asm.to_eq(t * system.F_ref), self.eq0, self.eq1, system.P_kernel, self.EI,
-                         tol.rtol, tol.utol, tol.max_iter, COROTATIONAL_MIN_ROTATION)
+                         tol.rtol, tol.utol, tol.max_iter, COROTATIONAL_MIN_ROTATION, self.count)
 
 
 def _iterate(state) -> Iterate:
@@ -206,7 +210,7 @@ def _fixed_point(beam, strip, gauss_el, t, it, dm, tol, max_iter=40):
     ``dm`` (nan: the strip's at ``it``, whose local forces are then in ``beam.work.q``), both updated in
     place to the fixed point."""
     outcome, its = fixed_point(beam.system.asm.arrays, beam.loads(t), strip.arrays, strip.work, gauss_el, it,
-                               beam.work, dm, tol, max_iter)
+                               beam.work, dm, tol, max_iter, INNER_CORRECTIONS)
     if outcome == FP_BEAM_FAILED:
         raise ConvergenceError(f"warm start at t = {t:g} N: no convergence within {_TOLERANCES.max_iter} "
                                f"corrections", math.nan)
@@ -260,6 +264,7 @@ def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE):
             (lo0, klo), (hi0, khi) = (beam.read(plain[2 * i + j]) for j in (0, 1))
             it, dm = _iterate(plain[2 * i]), np.full(beam.EI.size, np.nan)
             beam.work.q[:] = plain[2 * i].q
+            strip.reset()  # a new load: factorised at its start (refining the last load's factor stalls)
             lo, its_lo = _fixed_point(beam, strip, gauss_el, levels[2 * i], it, dm, tolerance)
             hi, its_hi = _fixed_point(beam, strip, gauss_el, levels[2 * i + 1], it, dm, tolerance)
             kr.append((hi0 - lo0) / (hi - lo))
