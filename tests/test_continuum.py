@@ -146,7 +146,11 @@ def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
                 "beam", "ccx_seconds"):
         assert key in doc, key
     assert doc["continuum"] == "2d" and doc["element"] == "CPE8R" and doc["within_tolerance"] is True
-    assert doc["beam"]["corner_offsets"] == "root"
+    assert doc["beam"]["corner_offsets"] == "root" and doc["beam"]["width_model"] == "none"  # plane strain
+    assert "Richardson-extrapolated" in doc["beam"]["discretisation"]
+    li = doc["load_introduction"]  # stated with its measured sensitivity (issue 18)
+    assert li["model"].startswith("rigid A cut") and li["stiffness_sensitivity_percent"] == {"100 N": -0.065}
+    assert len(doc["stencil"]["loads_N"][0]) == 7 and doc["stencil"]["loads_N"][0][0] == 0.0
     p = doc["points"][0]
     assert set(p) == {"force_N", "beam_stiffness_N_per_m", "continuum_stiffness_N_per_m",
                       "stiffness_difference_percent", "beam_elongation_mm", "continuum_elongation_mm",
@@ -163,6 +167,7 @@ def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
                      "reference_validation_2d_stress.csv"]
     header = (out / "reference_validation_2d.csv").read_text().splitlines()[0]
     assert header.startswith("force_N,beam_stiffness_N_per_m,continuum_stiffness_N_per_m,")
+    assert header.endswith(",beam_discretisation,beam_width_model,load_introduction,continuum_stencil")
     keep = tmp_path / "kept" / "ccx"
     bad = _vsu("validate", REFERENCE, "--loads", "100:200:50", "--corner-offsets", "none",
                "--keep", str(keep))
@@ -172,6 +177,7 @@ def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
                for line in bad.stderr.splitlines()) == 1
     assert "BEYOND the tolerance of 0.5 %" in bad.stdout and "corner offsets none" in bad.stdout
     assert "Kt_A" in bad.stdout
+    assert "load introduction: rigid A cut" in bad.stdout and "-0.065 % at 100 N" in bad.stdout
     k_beam, k_ccx = (float(x) for x in bad.stdout.splitlines()[2].split()[1:3])  # the 100 N row
     assert 0.5 < 100 * (k_ccx / k_beam - 1) < 2.5  # the corner junction stiffens the part
     assert "warning" in bad.stderr and "differs from the 2d continuum" in bad.stderr

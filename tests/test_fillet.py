@@ -111,11 +111,12 @@ def test_continuum_mesh_fills_the_quarter_profile(model):
 def test_load_schedule_holds_each_stencil_and_no_long_step():
     sch = load_schedule([100.0, 250.0, 900.0], 50.0)
     steps = np.r_[0.0, sch.steps_N]
-    assert np.diff(steps).max() <= 50.0 + 1e-9
-    for t, s in zip(sch.loads_N, sch.spacing_N, strict=True):
-        for j in (-2, -1, 1, 2):
-            assert np.isclose(steps, t + j * s).any()
-    assert load_schedule([30.0], 50.0).spacing_N == (15.0,)  # t - 2 s >= 0
+    assert np.diff(steps).max() <= 50.0 + 1e-9 and steps[-1] == 1000.0  # the load + 2 steps, as before
+    for t, pts in zip(sch.loads_N, sch.stencils_N, strict=True):  # 7 step ends (or 0) around each load
+        assert len(pts) == 7 and t in pts and all(np.isclose(steps, x).any() for x in pts)
+    assert sch.stencils_N[0] == (0.0, 50.0, 100.0, 150.0, 200.0, 250.0, 300.0)  # from 0 N up
+    assert sch.stencils_N[-1][-1] == 1000.0 and sch.stencils_N[-1][0] == 700.0  # to the top down
+    assert max(load_schedule([30.0], 50.0).spacing_N) == 50.0
     with pytest.raises(InputError):
         load_schedule([0.0, 100.0], 50.0)
 
@@ -123,7 +124,7 @@ def test_load_schedule_holds_each_stencil_and_no_long_step():
 def test_central_differences_are_exact_for_quartics():
     sch = load_schedule([100.0, 300.0], 50.0)
     t = np.asarray(sch.steps_N)
-    delta = 1e-4 * t - 2e-8 * t**2 + 3e-12 * t**3 - 1e-15 * t**4
+    delta = 1e-4 * t - 2e-8 * t**2 + 3e-12 * t**3 - 1e-15 * t**4  # (and sextics: the seven-point stencil)
     d, k = central_stiffness(sch, delta)
     tt = np.asarray(sch.loads_N)
     slope = 1e-4 - 4e-8 * tt + 9e-12 * tt**2 - 4e-15 * tt**3

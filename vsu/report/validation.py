@@ -22,12 +22,19 @@ PLACES = (("A", "corner_A"), ("B", "corner_B"), ("mid", "mid_side"))
 
 
 def validation_table(v: Validation) -> Table:
-    """One row per load: force_N, k and elongation of the beam and the continuum, their differences [%]."""
+    """One row per load: force_N, k and elongation of the beam and the continuum, their differences [%],
+    within_tolerance, and the models: the beam's discretisation and width model, the continuum's load
+    introduction (with its measured sensitivity) and stencil."""
+    n = len(v.loads_N)
     return Table({
         **validation_columns(v),
         "within_tolerance": [bool(max(abs(a), abs(b)) <= v.tolerance_percent)
                              for a, b in zip(v.stiffness_difference_percent, v.elongation_difference_percent,
                                              strict=True)],
+        "beam_discretisation": [v.beam.discretisation] * n,
+        "beam_width_model": ["none" if v.width is None else "plate-strip"] * n,
+        "load_introduction": [v.load_introduction_text.removeprefix("load introduction: ")] * n,
+        "continuum_stencil": [v.stencil_text.removeprefix("continuum k: ")] * n,
     })
 
 
@@ -57,9 +64,9 @@ def validation_stress_table(v: Validation) -> Table:
 def validation_text(v: Validation) -> str:
     """The terminal's table: per load, k and elongation of both models and the differences; the stresses."""
     d = v.deck
-    lines = [f"{v.design.name}: beam model ({v.beam.elements_per_side} elements per side, "
+    lines = [f"{v.design.name}: beam model ({v.beam.discretisation}, "
              f"{v.beam.section_modulus} modulus, corner offsets {v.beam.corner_offsets.rule}, width model "
-             f"{v.design.width_model}) "
+             f"{'none' if v.width is None else 'plate-strip'}) "
              f"against the CalculiX {v.model} continuum ({d.mesh_name} "
              f"mesh, {d.n_elements} {d.element}, fillets r = "
              f"{from_si(v.design.geometry.fillet_radius_m, 'mm'):g} mm; "
@@ -72,6 +79,7 @@ def validation_text(v: Validation) -> str:
     for t, kb, kc, dk, db, dc, dd in rows:
         lines.append(f"{t:7.6g} {kb:13.6g} {kc:13.6g} {dk:+8.3f} {from_si(db, 'mm'):16.6g} "
                      f"{from_si(dc, 'mm'):15.6g} {dd:+11.3f}")
+    lines += [v.load_introduction_text, v.stencil_text]
     verdict = "within" if v.within_tolerance else "BEYOND"
     lines.append(f"largest |difference| {v.max_abs_difference_percent:.3g} %: {verdict} the tolerance of "
                  f"{v.tolerance_percent:g} %")

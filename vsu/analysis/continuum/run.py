@@ -2,10 +2,11 @@
 step, the tangent stiffness k_v = dt/d(delta) at the requested loads by central differences, and the peak
 stresses from the ``.frd``.
 
-k is the fourth-order central difference on the deck's stencil (t +- s, t +- 2 s):
-d(delta)/dt = (-delta(t + 2 s) + 8 delta(t + s) - 8 delta(t - s) + delta(t - 2 s)) / (12 s), whose truncation
-error is s^4 delta^(5)(t) / 30 (on the beam model's curve: below 1e-5 of k at s = 10 N, 5e-4 at 50 N near
-100 N, where the curve bends most).
+k is the derivative of the sixth-degree polynomial through the deck's seven stencil points of each load
+(:func:`vsu.design.rhombus.continuum_deck.load_schedule`: the grid points nearest it, 0 N included, where
+delta = 0): on the beam model's curve within 0.0062 % of the exact tangent at 50 N steps, 0.0001 % at 25 N,
+at every load from 100 to 900 N (``tests/test_continuum_stencil.py``; the five-point central difference
+of before, t +- s, t +- 2 s with s = min(step, t / 2), was +0.05..+0.12 % at 100 N).
 """
 
 from __future__ import annotations
@@ -68,15 +69,15 @@ class ContinuumRun:
 
 
 def central_stiffness(schedule: LoadSchedule, step_elongation_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(delta, k_v) at the schedule's loads from the elongation at every step end, shapes (n,) [m], [N/m]."""
+    """(delta, k_v) at the schedule's loads from the elongation at every step end, shapes (n,) [m], [N/m]:
+    k_v = 1 / (the stencil's weights . delta at its points)."""
     steps = np.r_[0.0, schedule.steps_N]
     d = np.r_[0.0, np.asarray(step_elongation_m, dtype=float)]
     delta, k = [], []
-    for t, s in zip(schedule.loads_N, schedule.spacing_N, strict=True):
-        at = [int(np.argmin(np.abs(steps - (t + j * s)))) for j in (-2, -1, 0, 1, 2)]
-        slope = (-d[at[4]] + 8.0 * d[at[3]] - 8.0 * d[at[1]] + d[at[0]]) / (12.0 * s)
-        delta.append(d[at[2]])
-        k.append(1.0 / slope)
+    for t, pts, w in zip(schedule.loads_N, schedule.stencils_N, schedule.weights_per_N, strict=True):
+        at = [int(np.argmin(np.abs(steps - x))) for x in pts]
+        delta.append(d[int(np.argmin(np.abs(steps - t)))])
+        k.append(1.0 / float(np.dot(w, d[at])))
     return np.array(delta), np.array(k)
 
 

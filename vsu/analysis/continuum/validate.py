@@ -32,7 +32,7 @@ from .run import DEFAULT_TIMEOUT_S, ContinuumRun, run_continuum
 from .stress import ContinuumStress, SectionPeaks
 
 __all__ = ["Validation", "validate", "check_options", "beam_nominal_stress", "DEFAULT_TOLERANCE_PERCENT",
-           "NOMINAL_ELEMENTS_PER_SIDE"]
+           "NOMINAL_ELEMENTS_PER_SIDE", "LOAD_INTRODUCTION", "STENCIL"]
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +41,25 @@ DEFAULT_TOLERANCE_PERCENT = 0.5
 #: beam elements per side of the nominal stresses at the corner sections (interpolated linearly between
 #: element ends: an element is 0.2 mm of the reference's 56 mm side, over which the moment changes by 0.8 %)
 NOMINAL_ELEMENTS_PER_SIDE = 256
+#: how the continuum deck introduces the pull, and what that idealisation is measured to be worth (the deck
+#: has only the rigid cut; the measurement is issue 18's, on its independent 2D continuum of the filleted
+#: reference, uniform_sides and half_angle_33deg profiles: own gmsh mesh and deck, mesh-converged to 0.003 %)
+LOAD_INTRODUCTION = {
+    "model": "rigid A cut: every node of the cut tied to move with its inner end along AC (*EQUATION), the "
+             "pull on that node",
+    "alternative": "a uniform traction over the A cut",
+    "stiffness_sensitivity_percent": {"100 N": -0.065},
+    "elongation_sensitivity_percent": [0.05, 0.08],
+    "source": "issue 18, measured at c5a14e8 with an independent 2D continuum of the filleted profiles of "
+              "the reference, uniform_sides and half_angle_33deg",
+}
+#: how k is read off the continuum's elongation (vsu.design.rhombus.continuum_deck.load_schedule), and its
+#: own error measured on the beam's curve against its exact tangent (tests/test_continuum_stencil.py)
+STENCIL = {
+    "method": "derivative of the sixth-degree polynomial through the 7 load steps nearest each load "
+              "(0 N included; a uniform grid of the mesh's step with every load on it)",
+    "error_percent": {"50 N steps": 0.0062, "25 N steps": 0.0001},
+}
 
 
 def beam_nominal_stress(design: Design, loads_N: Sequence[float], s: Sequence[float],
@@ -97,6 +116,23 @@ class Validation:
 
     def __repr__(self) -> str:
         return compact_repr(self, ("model", "tolerance_percent", "max_abs_difference_percent"))
+
+    @property
+    def load_introduction_text(self) -> str:
+        """The deck's load introduction and its measured sensitivity, in one sentence."""
+        li = LOAD_INTRODUCTION
+        lo, hi = li["elongation_sensitivity_percent"]
+        dk = li["stiffness_sensitivity_percent"]["100 N"]
+        return (f"load introduction: {li['model']}; against {li['alternative']} k moves by {dk:+.3f} % at "
+                f"100 N and delta by +{lo:g}..+{hi:g} % (source: {li['source']})")
+
+    @property
+    def stencil_text(self) -> str:
+        """How k is read off the continuum, and the formula's own error at this deck's steps."""
+        step = max(self.deck.schedule.spacing_N)
+        err = STENCIL["error_percent"]["25 N steps" if step <= 25.0 + 1e-9 else "50 N steps"]
+        return (f"continuum k: {STENCIL['method']}; steps up to {step:g} N: its own error below {err:g} % "
+                "(on the beam's curve against its exact tangent)")
 
     @property
     def deck(self) -> ContinuumDeck:

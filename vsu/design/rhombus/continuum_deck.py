@@ -14,8 +14,8 @@ reference node REF, the cut's inner end (``*EQUATION``): the cut moves rigidly a
 u_x = 0 (symmetry about BD). REF carries the pull: side AB takes t/2 of the wire tension t at A (t/4 on the
 half width in 3D), along -x. The material card has Young's modulus and Poisson's ratio themselves (the
 continuum needs no section-modulus choice). Loads: successive ``*STEP, NLGEOM`` steps of one increment each,
-through every point of the load schedule (:func:`load_schedule`: each requested load t and its stencil
-t +- s, t +- 2 s for k by central differences, and fillers so that no increment exceeds s); step k ends at
+through every point of the load schedule (:func:`load_schedule`: a uniform grid with every requested load
+on it, k by a seven-point sixth-order difference on the grid points nearest each load); step k ends at
 total time k. ``*NODE PRINT`` of REF's U at every step (the elongation is -2 u_x(REF)), and U and S in the
 ``.frd`` at the requested loads (the stresses). SI units.
 """
@@ -39,6 +39,7 @@ from .ccx_deck import META_PREFIX
 from .continuum_mesh import MESH_PRESETS, Mesh2D, Mesh3D, MeshSettings, extrude, mesh_2d
 
 __all__ = ["CONTINUUM_MODELS", "MESH_NAMES", "FIELD_TOLERANCES", "LoadSchedule", "load_schedule",
+           "derivative_weights", "STENCIL_POINTS",
            "ContinuumDeck", "continuum_deck", "write_continuum_inp", "node_lines", "element_lines",
            "nset_lines"]
 
@@ -55,9 +56,13 @@ MESH_NAMES = ("coarse", "medium", "fine")
 FIELD_TOLERANCES = (1e-6, 1e-6)
 
 
+#: points of each requested load's difference stencil: seven, a sixth-order derivative on a uniform grid
+STENCIL_POINTS = 7
+
+
 @dataclass(frozen=True)
 class LoadSchedule:
-    """The step-end loads of a continuum deck and the central-difference stencil of each requested load.
+    """The step-end loads of a continuum deck and the difference stencil of each requested load.
 
     Attributes
     ----------
@@ -66,12 +71,18 @@ class LoadSchedule:
     loads_N : tuple of float
         The requested loads [N].
     spacing_N : tuple of float
-        Stencil spacing s of each requested load: min(step, t / 2) [N].
+        The largest step within each requested load's stencil [N].
+    stencils_N : tuple of tuple of float
+        The :data:`STENCIL_POINTS` loads (0 and step ends) each requested load's k is differenced on [N].
+    weights_per_N : tuple of tuple of float
+        d(delta)/dt at the requested load = sum of weight x delta over its stencil [1/N].
     """
 
     steps_N: tuple[float, ...]
     loads_N: tuple[float, ...]
     spacing_N: tuple[float, ...]
+    stencils_N: tuple[tuple[float, ...], ...] = ()
+    weights_per_N: tuple[tuple[float, ...], ...] = ()
 
     def __post_init__(self):
         if not self.steps_N or any(b <= a for a, b in zip(self.steps_N, self.steps_N[1:], strict=False)):
@@ -87,24 +98,43 @@ class LoadSchedule:
         return i
 
 
+def derivative_weights(points, t: float) -> np.ndarray:
+    """Weights w with sum w_i f(x_i) = f'(t) for every polynomial f of degree < len(points) (the derivative
+    of the Lagrange interpolant through ``points`` at ``t``; offsets scaled to [-1, 1] for conditioning)."""
+    h = np.asarray(points, dtype=float) - t
+    scale = float(np.max(np.abs(h)))
+    z = h / scale
+    rhs = np.zeros(z.size)
+    rhs[1] = 1.0
+    return np.linalg.solve(np.vander(z, z.size, increasing=True).T, rhs) / scale
+
+
 def load_schedule(loads_N: Sequence[float], step_N: float) -> LoadSchedule:
-    """The schedule of a deck: each load t, its stencil t +- s, t +- 2 s with s = min(step_N, t / 2), and
-    fillers so that no step is longer than ``step_N`` [N]."""
+    """The schedule of a deck: a uniform grid of ``step_N`` from 0 to the largest load + 2 steps, with every
+    requested load t a step end, and for each t the :data:`STENCIL_POINTS` grid points nearest it (as
+    centred as the grid allows: from 0 N near the bottom, to the top below it) with the weights of the
+    sixth-order derivative through them. Measured on the beam's curve against its exact tangent (the
+    reference, uniform_sides, half_angle_33deg, al7075_t6_1, pa12_sls_1, 100..900 N): within 0.0062 % at
+    50 N steps (the old five-point stencil t +- s, t +- 2 s with s = min(step, t / 2): +0.12 % at 100 N),
+    0.0001 % at 25 N, with the same steps as before (``tests/test_continuum_stencil.py``)."""
     loads = tuple(float(t) for t in loads_N)
     if not loads or any(not np.isfinite(t) or t <= 0 for t in loads) or list(loads) != sorted(set(loads)):
         raise InputError("loads_N", list(loads_N), "distinct increasing loads > 0", unit="N")
     if not (np.isfinite(step_N) and step_N > 0):
         raise InputError("step_N", step_N, "> 0", unit="N")
-    spacing = tuple(min(step_N, t / 2.0) for t in loads)
-    pts = {round(t + k * s, 9) for t, s in zip(loads, spacing, strict=True) for k in (-2, -1, 0, 1, 2)}
-    pts.discard(0.0)
-    pts = sorted(pts)
-    steps, prev = [], 0.0
-    for p in pts:
-        n = int(np.ceil((p - prev) / step_N - 1e-9))
-        steps += [prev + (p - prev) * k / n for k in range(1, n)] + [p]
-        prev = p
-    return LoadSchedule(tuple(float(round(v, 9)) for v in steps), loads, spacing)
+    top = loads[-1] + 2.0 * step_N
+    n = int(np.ceil(top / step_N - 1e-9))
+    grid = np.unique(np.round(np.r_[np.linspace(0.0, n * step_N, n + 1), loads], 9))
+    stencils, weights, spacing = [], [], []
+    for t in loads:
+        i = int(np.argmin(np.abs(grid - t)))
+        lo = max(0, min(i - STENCIL_POINTS // 2, grid.size - STENCIL_POINTS))
+        pts = grid[lo:lo + STENCIL_POINTS]
+        stencils.append(tuple(float(x) for x in pts))
+        weights.append(tuple(float(w) for w in derivative_weights(pts, t)))
+        spacing.append(float(np.max(np.diff(pts))))
+    return LoadSchedule(tuple(float(v) for v in grid[1:]), loads, tuple(spacing), tuple(stencils),
+                        tuple(weights))
 
 
 def node_lines(nodes: np.ndarray) -> list[str]:
@@ -202,7 +232,7 @@ def continuum_deck(design: Design, model: str = "2d", mesh: str | MeshSettings =
     requested = {schedule.index(t) for t in schedule.loads_N}
     meta = {"kind": "continuum", "model": model, "mesh": name, "ref_node": ref + 1, "design": design.name,
             "loads_N": list(schedule.loads_N), "steps_N": list(schedule.steps_N),
-            "spacing_N": list(schedule.spacing_N)}
+            "spacing_N": list(schedule.spacing_N), "stencils_N": [list(x) for x in schedule.stencils_N]}
     lines = [
         f"** CalculiX continuum deck for VSU design '{design.name}', written by vsu (vsu validate)",
         f"** design source: {design.source or '(in memory)'}",

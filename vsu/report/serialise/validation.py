@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...analysis.continuum.stress import ContinuumStress, SectionPeaks
-from ...analysis.continuum.validate import Validation
+from ...analysis.continuum.validate import LOAD_INTRODUCTION, STENCIL, Validation
 from ...units import from_si
 from .base import finite_or_none, to_dict
 from .results import offsets_dict
@@ -67,10 +67,14 @@ def _(v: Validation, written=None) -> dict:
         "ccx_seconds": v.run.seconds,
         "loads_N": [float(t) for t in v.loads_N],
         "stencil_spacing_N": list(deck.schedule.spacing_N),
+        "stencil": {**STENCIL, "loads_N": [list(x) for x in deck.schedule.stencils_N],
+                    "text": v.stencil_text},
+        "load_introduction": {**LOAD_INTRODUCTION, "text": v.load_introduction_text},
         "beam": {"model": v.beam.model, "elements_per_side": v.beam.elements_per_side,
+                 "discretisation": v.beam.discretisation,
                  "section_modulus": v.beam.section_modulus,
                  **offsets_dict(v.beam.corner_offsets),
-                 "width_model": v.design.width_model,
+                 "width_model": "none" if v.width is None else "plate-strip",
                  "effective_modulus_GPa": from_si(v.beam.effective_modulus_Pa, "GPa")},
         "tolerance_percent": v.tolerance_percent,
         "max_abs_difference_percent": v.max_abs_difference_percent,
