@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vsu.analysis.continuum.run import ContinuumRun, run_continuum
+from vsu.analysis.continuum.run import ContinuumRun, central_stiffness, run_continuum
 from vsu.design import design_to_dict, load_design
 from vsu.design.rhombus.continuum_deck import continuum_deck
 from vsu.paths import data_path
@@ -45,10 +45,12 @@ def stored_runner(name: str):
         peaks = None
         if doc["peaks_Pa"] is not None:
             peaks = {c: tuple(np.array(x) for x in v) for c, v in doc["peaks_Pa"].items()}
-        return ContinuumRun(deck, np.array(doc["steps_N"]), np.array(doc["step_elongation_m"]),
-                            np.array(doc["loads_N"]), np.array(doc["elongation_m"]),
-                            np.array(doc["stiffness_N_per_m"]), peaks, np.array(doc["notch_roots_m"]),
-                            doc["mid_side_s"], doc["ccx_seconds"])
+        assert list(deck.schedule.steps_N) == doc["steps_N"], \
+            f"the stored ccx run {name} has other load steps than the deck: python tests/ccx_stored.py"
+        steps_d = np.array(doc["step_elongation_m"])
+        delta, k = central_stiffness(deck.schedule, steps_d)  # the deck's own stencil on ccx's elongations
+        return ContinuumRun(deck, np.array(doc["steps_N"]), steps_d, np.array(doc["loads_N"]), delta, k,
+                            peaks, np.array(doc["notch_roots_m"]), doc["mid_side_s"], doc["ccx_seconds"])
 
     return run
 
