@@ -51,6 +51,7 @@ HEADERS = {
 COMPARISON_COLUMNS = [  # in groups (vsu.report.column_groups, docs/outputs.md)
     # identity
     "rank", "variant", "status", "reason", "source", "material", "section_modulus", "corner_offsets",
+    "width_model", "discretisation",
     # law
     "fit_a_N_per_m_per_N2", "fit_b_N_per_m_per_N", "fit_c_N_per_m", "fit_r2", "fit_max_rel_error_percent",
     "fit_a_deviation_from_eq1_percent", "fit_b_deviation_from_eq1_percent",
@@ -58,7 +59,7 @@ COMPARISON_COLUMNS = [  # in groups (vsu.report.column_groups, docs/outputs.md)
     # stiffness
     "t_min_N", "t_max_N", "k_at_t_min_N_per_m", "k_at_t_max_N_per_m", "range", "k_at_zero_N_per_m",
     "linearity_r2", "linearity_max_deviation_percent_of_span", "linearity_max_rel_deviation_percent",
-    "elongation_at_t_max_mm",
+    "elongation_at_t_max_mm", "max_stiffness_error_estimate_percent",
     # strength
     "stress_measure", "max_stress_MPa", "yield_strength_MPa", "min_safety_factor", "yields",
     "required_safety_factor", "meets_safety_factor", "first_yield_N",

@@ -8,14 +8,15 @@ __all__ = ["COMPARISON_GROUPS", "group_order"]
 #: (group, its columns in order); a column of the table not listed here goes last, in the table's order
 COMPARISON_GROUPS = (
     ("identity", ("rank", "variant", "status", "reason", "source", "material", "section_modulus",
-                  "corner_offsets")),
+                  "corner_offsets", "width_model", "discretisation")),
     ("law", ("fit_a_N_per_m_per_N2", "fit_b_N_per_m_per_N", "fit_c_N_per_m", "fit_r2",
              "fit_max_rel_error_percent", "fit_a_deviation_from_eq1_percent",
              "fit_b_deviation_from_eq1_percent", "fit_c_deviation_from_eq1_percent",
              "max_deviation_from_eq1_percent")),
     ("stiffness", ("t_min_N", "t_max_N", "k_at_t_min_N_per_m", "k_at_t_max_N_per_m", "range",
                    "k_at_zero_N_per_m", "linearity_r2", "linearity_max_deviation_percent_of_span",
-                   "linearity_max_rel_deviation_percent", "elongation_at_t_max_mm")),
+                   "linearity_max_rel_deviation_percent", "elongation_at_t_max_mm",
+                   "max_stiffness_error_estimate_percent")),
     ("strength", ("stress_measure", "max_stress_MPa", "yield_strength_MPa", "min_safety_factor", "yields",
                   "required_safety_factor", "meets_safety_factor", "first_yield_N")),
     ("fatigue", ("tension_cycle_min_N", "tension_cycle_max_N", "fatigue_criterion",

@@ -192,7 +192,8 @@ def variants_table(comparison) -> Table:
 def comparison_table(comparison, rank_by: str | None = None, joint=None) -> Table:
     """The ranked comparison table (user units in the column names), its columns in the groups of
     :data:`vsu.report.column_groups.COMPARISON_GROUPS` (identity, law, stiffness, strength, fatigue, notch,
-    joint, part): :func:`vsu.report.serialise.metrics_row`'s and the fatigue assessment's columns; with
+    joint, part): :func:`vsu.report.serialise.metrics_row`'s, the fatigue assessment's and the model's
+    (width_model, discretisation, max_stiffness_error_estimate_percent) columns; with
     ``joint`` (variant label -> (k_min, k_max) [N m/rad] at the joint's reference pose) also
     joint_k_min_Nm_per_rad and joint_k_max_Nm_per_rad."""
     metric_cols = metrics_columns()
@@ -221,7 +222,19 @@ def comparison_table(comparison, rank_by: str | None = None, joint=None) -> Tabl
     _fatigue_columns(columns, comparison.ranked(rank_by))  # issue 12: after every earlier column
     columns["corner_offsets"] = [v.design.corner_offsets if v.design else ""
                                  for v in comparison.ranked(rank_by)]
+    _model_columns(columns, comparison.ranked(rank_by))
     return Table({c: columns[c] for c in group_order(columns)})
+
+
+def _model_columns(columns: dict, variants) -> None:
+    """The model each variant's numbers come from: width_model, discretisation and the largest
+    discretisation error estimate of k over the loads [%] (empty without extrapolation or a result)."""
+    res = [v.result for v in variants]
+    columns["width_model"] = [r.model_name if r is not None else "" for r in res]
+    columns["discretisation"] = [r.discretisation if r is not None else "" for r in res]
+    columns["max_stiffness_error_estimate_percent"] = np.array(
+        [float(np.max(100 * r.stiffness_error_estimate_N_per_m / r.stiffness_N_per_m))
+         if r is not None and r.extrapolation is not None else math.nan for r in res], dtype=float)
 
 
 def fatigue_table(items) -> Table:
