@@ -117,8 +117,12 @@ def _transverse_basis(Y, yf, T, width_m, nu) -> np.ndarray:
     rhs = np.concatenate([m @ z for m in (my1, cy20, cy20.T)], axis=2)
     S = np.concatenate([z, np.linalg.solve(A, rhs)], axis=2).transpose(1, 0, 2).reshape(fy.size, -1)
     S /= np.linalg.norm(S, axis=0)
-    U, sv, _ = np.linalg.svd(S, full_matrices=False)
-    return U[:, sv > BASIS_RTOL * sv[0]]
+    # the left singular vectors as the eigenvectors of S S^T (einsum's own loops, and an eigenproblem of
+    # the transverse size: numpy's SVD of S wakes OpenBLAS's threads, which cost some 60 ms a strip on a
+    # busy 2-core machine against 2 ms)
+    ev, U = np.linalg.eigh(np.einsum("ik,jk->ij", S, S))
+    sv = np.sqrt(np.maximum(ev[::-1], 0.0))
+    return U[:, ::-1][:, sv > BASIS_RTOL * sv[0]]
 
 
 class PlateStrip:
