@@ -28,6 +28,15 @@ from vsu.output import FileOutput, FolderOutput, remove_stale, temporary_entries
 NAMES = ("a.csv", "b.csv", "c.pdf")
 
 
+@pytest.fixture(autouse=True)
+def sigint_raises():
+    """Ctrl-C raises KeyboardInterrupt in these tests as in a terminal, also when the suite itself was started
+    as a background job (a shell starts those with SIGINT ignored, and Python then keeps it ignored)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def _write(folder: Path, tag: str) -> None:
     for name in NAMES:
         (folder / name).write_text(f"{name} {tag}\n" * 200)
