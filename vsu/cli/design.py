@@ -35,9 +35,9 @@ def register(sub) -> None:
                    help="numbers of identical rhombi in series to search (default 1..4; e.g. 1, 2,3)")
     p.add_argument("--objective", default="mass", choices=("mass", "length"),
                    help="what to minimise: the stack's mass or its length along the wire (default mass)")
-    p.add_argument("--max-evaluations", type=positive_int, default=150, metavar="N",
+    p.add_argument("--max-evaluations", type=positive_int, default=100, metavar="N",
                    help="characterisations per material and number of units, shared over the starts "
-                   "(default 150)")
+                   "(default 100)")
     p.add_argument("--starts", type=positive_int, default=1, metavar="N",
                    help="starts per material and number of units, run in parallel (default 1)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the starts (default 0)")

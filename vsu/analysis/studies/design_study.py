@@ -64,6 +64,11 @@ def _run(items: list, problems: dict) -> list:
     return [search_start(problems[key], z0, budget) for key, _, z0, budget in items]
 
 
+def _make(keys: list, req: Requirement, base: Design, objective: str) -> list:
+    """An executor task: the problems of ``keys`` ((material, units)), their search model's bias measured."""
+    return [make_problem(req, m, n, base, objective) for m, n in keys]
+
+
 def _final(keys: list, problems: dict, found: dict) -> list:
     """An executor task: the candidates of ``keys`` checked on the final model (:func:`best_of`)."""
     return [best_of(problems[key], found[key]) for key in keys]
@@ -124,7 +129,12 @@ def design_study(req: Requirement, base: Design, *, materials: Sequence[str] | N
         raise InputError("max_evaluations", max_evaluations, f"an integer >= {10 * starts} (10 a start)")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError("seed", seed, "an integer >= 0")
-    problems = {(m, n): make_problem(req, m, n, base, objective) for m in mats for n in units}
+    keys = [(m, n) for m in mats for n in units]
+    if info is None or info.kind == "serial":
+        problems = {key: make_problem(req, *key, base, objective) for key in keys}
+    else:  # the bias measurements (the final model at each start) in parallel too
+        made = dict(map_chunks(info, _make, keys, req, base, objective, size=1))
+        problems = {key: made[j] for j, key in enumerate(keys)}
     budget = max_evaluations // starts
     items = [(key, i, z, budget) for key, p in problems.items()
              for i, z in enumerate(_starts(p, starts, seed))]
@@ -140,7 +150,6 @@ def design_study(req: Requirement, base: Design, *, materials: Sequence[str] | N
             found[key][i] = result
             if progress is not None:
                 progress(done, len(items))
-    keys = list(problems)
     if info is None or info.kind == "serial":
         cands = [best_of(problems[key], found[key]) for key in keys]
     else:  # the final checks (and polishes) in parallel too
