@@ -70,10 +70,23 @@ def test_nothing_ranked_above_a_candidate_misses_a_requirement_it_meets(specs, b
 
 
 def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, capsys):
-    bad = tmp_path / "bad.toml"
-    bad.write_text(PAPER.read_text().replace("tolerance = 0.005", "tolerence = 0.005"))
+    text = PAPER.read_text()
+    (tmp_path / "two.csv").write_text("force_N,stiffness_N_per_m\n100,38000\n900,509000\n")
+    bad = {"misspelt": text.replace("tolerance = 0.005", "tolerence = 0.005"),
+           "missing": text.replace("tolerance = 0.005", ""),
+           "range": text.replace("tolerance = 0.005", "tolerance = 0.9"),
+           "envelope": text.replace("per_unit_mm = [100.0, 100.0]", "per_unit_mm = [2.0, 1.0]"),
+           "csv": text.replace("a_N_per_m_per_N2 = 0.47\nb_N_per_m_per_N = 118.05\nc_N_per_m = 21852.34",
+                               'csv = "two.csv"').replace("points = 9\n", "")}
+    for name, body in bad.items():
+        assert body != text, name
+        (tmp_path / f"{name}.toml").write_text(body)
     out = tmp_path / "out"
-    for argv, words in (([str(bad)], "law.tolerence"),
+    for argv, words in (([str(tmp_path / "misspelt.toml")], "law.tolerence"),
+                        ([str(tmp_path / "missing.toml")], "law.tolerance"),
+                        ([str(tmp_path / "range.toml")], "law.tolerance"),
+                        ([str(tmp_path / "envelope.toml")], "envelope.per_unit_mm"),
+                        ([str(tmp_path / "csv.toml")], "law.csv"),
                         ([str(PAPER), "--units-in-series", "0..3"], "--units-in-series"),
                         ([str(PAPER), "--materials", "unobtainium"], "--materials"),
                         ([str(PAPER), "--objective", "cost"], "--objective")):
