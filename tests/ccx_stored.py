@@ -56,9 +56,15 @@ def stored_runner(name: str):
 
 
 def check_design(name: str, design) -> None:
-    """The stored run's design is ``design`` (else re-run ccx)."""
-    assert stored(name)["design"] == json.loads(json.dumps(design_to_dict(design))), \
-        f"the reference design changed since the stored ccx run {name}: python tests/ccx_stored.py"
+    """The stored run's part is ``design``'s (its geometry and elastic constants, all the continuum knows;
+    else re-run ccx)."""
+    now, then = json.loads(json.dumps(design_to_dict(design))), stored(name)["design"]
+    for key, sub in (("geometry", None), ("material", "youngs_modulus_GPa"), ("material", "poisson_ratio")):
+        a, b = now.get(key), then.get(key)
+        if sub is not None:
+            a, b = a.get(sub), b.get(sub)
+        assert a == b, f"the reference's {sub or key} changed since the stored ccx run {name}: " \
+                       "python tests/ccx_stored.py"
 
 
 def _write(name: str) -> None:
