@@ -1,4 +1,6 @@
-"""``vsu joint swtd`` and ``vsu joint table1`` through the real command line."""
+"""``vsu joint swtd`` and ``vsu joint table1`` through the command line: ``vsu.cli.main`` in-process
+(tests/cli_helpers.completed: the parser, the error boundary, stdout and stderr; no interpreter start each),
+the JSON contract once in a real process."""
 
 import json
 import subprocess
@@ -6,18 +8,21 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_helpers import completed
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "vsu", "joint", *args], capture_output=True, text=True,
-                          cwd=ROOT, timeout=60)
+def run(*args, real=False):
+    if real:
+        return subprocess.run([sys.executable, "-m", "vsu", "joint", *args], capture_output=True, text=True,
+                              cwd=ROOT, timeout=60)
+    return completed("joint", *args, cwd=ROOT)
 
 
 def test_swtd_json_contract():
     out = run("swtd", "--torque", "2", "--angle", "0.0524", "--stiffness", "368.66", "--json",
-              "--dx", "paper")
+              "--dx", "paper", real=True)
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert {"solutions", "stiffness_range_Nm_per_rad", "dx_model", "D_x", "J_x"} <= set(d)

@@ -10,12 +10,11 @@ from __future__ import annotations
 import json
 import math
 import re
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
+from cli_helpers import completed
 
 import vsu
 import vsu.joint
@@ -37,7 +36,8 @@ AL = "data/sensitivity/al7075_t6.toml"
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "vsu", *map(str, args)], capture_output=True, text=True)
+    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
+    return completed(*args)
 
 
 @pytest.fixture(scope="module")
