@@ -1,11 +1,10 @@
 """Calibration: recovers a known parameter, and says plainly when a target cannot be met."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from cli_helpers import completed
 
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.flexure.law import QuadraticLaw
@@ -62,8 +61,8 @@ def _target_csv(path, design, loads=(100.0, 500.0, 900.0), n=16):
 
 
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "vsu", "calibrate", *map(str, args)], capture_output=True,
-                          text=True)
+    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
+    return completed("calibrate", *args)
 
 
 def test_cli_calibrate_writes_a_loadable_design(tmp_path):

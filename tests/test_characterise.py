@@ -10,6 +10,7 @@ import sys
 
 import numpy as np
 import pytest
+from cli_helpers import completed
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
@@ -185,7 +186,8 @@ def test_colliding_sides_are_reported():
 
 
 def _run(*args):
-    return subprocess.run([sys.executable, "-m", "vsu", *args], capture_output=True, text=True)
+    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
+    return completed(*args)
 
 
 def test_cli_json_contract(tmp_path):

@@ -5,13 +5,12 @@ the same chart, continuum runs), and the CLI's handling of the tension cycle."""
 import dataclasses
 import json
 import math
-import subprocess
-import sys
 import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import completed
 
 import vsu
 from vsu.analysis.flexure.characterise import characterise
@@ -41,7 +40,8 @@ N = 16  # elements per side: enough for the stresses' comparisons below
 
 
 def _run(*args):
-    return subprocess.run([sys.executable, "-m", "vsu", *args], capture_output=True, text=True)
+    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
+    return completed(*args)
 
 
 # --------------------------------------------------------------------------------- mean-stress criteria

@@ -3,10 +3,9 @@ them off: design key, CLI option, and what every output says."""
 
 import json
 import math
-import subprocess
-import sys
 
 import pytest
+from cli_helpers import completed
 
 from tests.design_helpers import example
 from vsu.analysis.flexure.characterise import characterise
@@ -92,7 +91,8 @@ def test_offsets_stiffen_the_beam_by_the_measured_amount():
 
 
 def _run(*args):
-    return subprocess.run([sys.executable, "-m", "vsu", *args], capture_output=True, text=True)
+    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
+    return completed(*args)
 
 
 def test_cli_switch_and_outputs_name_the_model(tmp_path):

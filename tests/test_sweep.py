@@ -3,11 +3,10 @@ an interrupted sweep from its journal, the files written as one folder transacti
 rows, the Pareto front."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from cli_helpers import completed
 
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.flexure.law import paper_law
@@ -217,13 +216,11 @@ def test_cli(tmp_path):
     spec = tmp_path / "spec.toml"
     spec.write_text('sample = "sobol"\ncount = 4\nelements_per_side = 8\n[parameters]\n'
                     "thickness_mm = [0.33, 0.42]\n")
-    out = subprocess.run([sys.executable, "-m", "vsu", "sweep", str(spec), "--out", str(tmp_path / "o"),
-                          "--workers", "1", "--json"], capture_output=True, text=True)
+    out = completed("sweep", spec, "--out", tmp_path / "o", "--workers", "1", "--json")  # in-process
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert d["counts"]["ok"] == 4 and d["evaluated"] == 4
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["pareto.csv", "sweep.csv", "sweep.pdf",
                                                                    "sweep_summary.json"]
-    bad = subprocess.run([sys.executable, "-m", "vsu", "sweep", str(tmp_path / "missing.toml")],
-                         capture_output=True, text=True)
+    bad = completed("sweep", tmp_path / "missing.toml")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1

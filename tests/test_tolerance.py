@@ -3,11 +3,10 @@ thickness sensitivity against a finite difference (the issue's 1.6 % at 900 N), 
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from cli_helpers import completed
 
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.studies.executor import open_executor
@@ -70,11 +69,9 @@ def test_thickness_moves_k_at_900N_by_about_1_6_percent():
 
 
 def test_cli(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "vsu", "tolerance", "reference", "--sigma",
-                          "thickness_mm=0.004", "--sigma", "width_mm=0.05", "--distribution",
-                          "width_mm=uniform", "--samples", "6",
-                          "--elements-per-side", "8", "--workers", "1", "--json", "--out", str(tmp_path)],
-                         capture_output=True, text=True)
+    out = completed("tolerance", "reference", "--sigma", "thickness_mm=0.004", "--sigma", "width_mm=0.05",
+                    "--distribution", "width_mm=uniform", "--samples", "6", "--elements-per-side", "8",
+                    "--workers", "1", "--json", "--out", tmp_path)  # in-process (tests/cli_helpers.py)
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert d["samples"] == 6 and d["quantities"]["range"]["n"] == 6
@@ -88,6 +85,5 @@ def test_cli(tmp_path):
     sens = (tmp_path / "tolerance_sensitivity.csv").read_text().splitlines()
     assert sens[0].startswith("quantity,unit,input,input_unit,sigma,")
     assert any(",thickness_mm,mm,0.004," in line for line in sens[1:])
-    bad = subprocess.run([sys.executable, "-m", "vsu", "tolerance", "reference", "--sigma", "thickness_mm"],
-                         capture_output=True, text=True)
+    bad = completed("tolerance", "reference", "--sigma", "thickness_mm")
     assert bad.returncode == 2 and "--sigma" in bad.stderr

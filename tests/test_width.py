@@ -6,12 +6,11 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import completed
 from scipy.integrate import quad
 
 from vsu.analysis.flexure.characterise import characterise
@@ -130,7 +129,8 @@ def test_design_key_round_trip():
 
 
 def _run(*args):
-    return subprocess.run([sys.executable, "-m", "vsu", *args], capture_output=True, text=True)
+    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
+    return completed(*args)
 
 
 def test_cli_width_model(tmp_path):
