@@ -89,7 +89,7 @@ def _starts(p: Problem, starts: int, seed: int) -> list[np.ndarray]:
 
 
 def design_study(req: Requirement, base: Design, *, materials: Sequence[str] | None = None,
-                 units: Sequence[int] = (1,), objective: str = "mass", max_evaluations: int = 120,
+                 units: Sequence[int] = (1, 2, 3, 4), objective: str = "mass", max_evaluations: int = 100,
                  starts: int = 1, seed: int = 0, info: ExecutorInfo | None = None,
                  progress: Callable[[int, int], None] | None = None) -> DesignStudy:
     """Search every (material, units in series) of ``req`` from ``base`` (the reference) and rank them.
@@ -102,11 +102,12 @@ def design_study(req: Requirement, base: Design, *, materials: Sequence[str] | N
     materials : names, optional
         A subset of the requirement's materials (default all).
     units : ints
-        The numbers of units in series searched (1..:data:`MAX_UNITS`).
+        The numbers of units in series searched (1..:data:`MAX_UNITS`; default 1 to 4).
     objective : str
         ``"mass"`` or ``"length"`` (:data:`~.design_search.OBJECTIVES`).
     max_evaluations : int
-        Budget of characterisations of each (material, units), shared over its starts (at least 10 a start).
+        Budget of characterisations of each (material, units), shared over its starts (at least 10 a start;
+        default 100, as ``vsu design``'s).
     starts : int
         Starts per (material, units); they run in parallel on ``info``.
     seed : int
