@@ -1,7 +1,7 @@
 """Our solver and ``vsu.characterise`` against OpenSeesPy on the same quarter model (prints a table).
 
     pip install -e ".[bench]"        # OpenSeesPy; on Debian it needs libblas3 and liblapack3
-    python benchmarks/bench_vs_opensees.py [--sizes 16,32,64,128,1024,4096] [--repeat N]
+    python benchmarks/bench_vs_opensees.py [--sizes 64,256,1024,4096] [--repeat N]
 
 The task: the tangent stiffness k_v = dt/d(delta) at the nine paper loads 100..900 N of the reference design,
 from 0 in 100 N steps, on the quarter model ``vsu.design.mesh.build_mesh(design, n)`` (n elements per side).
@@ -26,7 +26,13 @@ from 0 in 100 N steps, on the quarter model ``vsu.design.mesh.build_mesh(design,
   result to compare.
 
 Ours and the peer alternate in one process and the table gives medians (this 2-core machine is shared and
-noisy); the k columns are the largest relative difference over the nine loads on the same mesh.
+noisy); the k columns are the largest relative difference over the nine loads on the same mesh. The CPU
+column is the peer's and our solver's CPU time (``time.process_time``, medians) where the load is high.
+
+Equal accuracy (the last lines): the mesh-converged plane-strain k is our solver's Richardson extrapolation
+from the two largest sizes; the peer's error against it at each size, and the time of the smallest peer
+mesh within 0.01 % at every load, against the default ``vsu.characterise(design)`` (the part model,
+converged by Richardson extrapolation, with its own per-load discretisation error estimate).
 """
 
 from __future__ import annotations
@@ -129,14 +135,14 @@ def ours_characterise(design, n):
 
 
 def _time(fn):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     out = fn()
-    return time.perf_counter() - t0, out
+    return time.perf_counter() - t0, out, time.process_time() - c0
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sizes", default="16,32,64,128,1024,4096")
+    ap.add_argument("--sizes", default="64,256,1024,4096")
     ap.add_argument("--repeat", type=int, default=0,
                     help="rounds per size (default: 15 up to 128 elements per side, then fewer)")
     args = ap.parse_args()
@@ -148,7 +154,7 @@ def main() -> None:
           f"{np.__version__}, numba {version('numba')}, openseespy {version('openseespy')}")
     print("reference design, quarter model, k_v at 100..900 N from 0 in 100 N steps; medians of alternating "
           "runs")
-    rows = []
+    rows, peers, solved = [], {}, {}
     for n in sizes:
         mesh = build_mesh(design, n)
         reps = args.repeat or (15 if n <= 128 else 5 if n <= 1024 else 3)
@@ -163,24 +169,30 @@ def main() -> None:
                 note = f"peer: 100 N steps fail ({exc}); timed with failing steps halved"
                 substeps = True
                 k_peer, _ = peer(mesh, substeps=True)
-        t_solver, t_char, t_peer = [], [], []
+        t_solver, t_char, t_peer, c_solver, c_peer = [], [], [], [], []
         for _ in range(reps):
-            dt, (k_ours, corrections) = _time(lambda: ours_solver(mesh))  # noqa: B023
+            dt, (k_ours, corrections), c = _time(lambda: ours_solver(mesh))  # noqa: B023
             t_solver.append(dt)
+            c_solver.append(c)
             with _quiet_stderr():
-                dt, (k_peer, failed) = _time(lambda: peer(mesh, substeps=substeps))  # noqa: B023
+                dt, (k_peer, failed), c = _time(lambda: peer(mesh, substeps=substeps))  # noqa: B023
             t_peer.append(dt)
-            dt, k_char = _time(lambda: ours_characterise(design, n))  # noqa: B023
+            c_peer.append(c)
+            dt, k_char, _ = _time(lambda: ours_characterise(design, n))  # noqa: B023
             t_char.append(dt)
         if substeps:
             note += f" ({failed} failed attempts per solve)"
         med = {k: statistics.median(v) * 1e3 for k, v in (("s", t_solver), ("c", t_char), ("p", t_peer))}
         dk = float(np.abs(k_ours / k_peer - 1).max())
         dkc = float(np.abs(k_char / k_peer - 1).max())
+        cpu = (statistics.median(c_solver) * 1e3, statistics.median(c_peer) * 1e3)
         rows.append((n, med["s"], med["p"], med["c"], dk, dkc, corrections, note))
+        peers[n] = (k_peer, med["p"], cpu[1])
+        solved[n] = k_ours
         print(f"  {n:5d} elements per side: solver {med['s']:8.2f} ms, peer {med['p']:8.2f} ms "
-              f"(x{med['p'] / med['s']:5.1f}), characterise {med['c']:8.2f} ms "
-              f"(x{med['p'] / med['c']:5.2f}); max |dk/k| {dk:.1e}; {note}", flush=True)
+              f"(x{med['p'] / med['s']:5.1f}; CPU {cpu[0]:.2f} / {cpu[1]:.2f} ms, x{cpu[1] / cpu[0]:5.1f}), "
+              f"characterise {med['c']:8.2f} ms (x{med['p'] / med['c']:5.2f}); max |dk/k| {dk:.1e}; {note}; "
+              f"load {os.getloadavg()[0]:.2f}", flush=True)
     print()
     print(f"{'n/side':>6} {'solver ms':>10} {'peer ms':>9} {'peer/solver':>11} {'charact. ms':>11} "
           f"{'peer/char.':>10} {'|dk/k| solver':>13} {'|dk/k| char.':>12} {'corr/level':>10}")
@@ -190,11 +202,45 @@ def main() -> None:
     if any(r[-1] for r in rows):
         print("* the peer's 100 N steps fail to converge at this size; its time is with the failing steps "
               "halved")
-    ls = [r[0] for r in rows if r[0] >= 64]
+    ls = [r[0] for r in rows if r[0] >= 256] or [r[0] for r in rows if r[0] >= 64]
     if len(ls) >= 2:
         t = {r[0]: r[1] for r in rows}
         print(f"solver: log-log slope of time vs elements from {ls[0]} to {ls[-1]}: "
               f"{np.log(t[ls[-1]] / t[ls[0]]) / np.log(ls[-1] / ls[0]):.2f}")
+    if len(sizes) >= 2:
+        _equal_accuracy(design, sizes, peers, solved, args.repeat or 9)
+
+
+def _equal_accuracy(design, sizes, peers, solved, reps):
+    """The default characterisation against the cheapest peer mesh within 0.01 % of mesh-converged k."""
+    coarse, fine = sorted(sizes)[-2:]
+    converged = solved[fine] + (solved[fine] - solved[coarse]) / ((fine / coarse) ** 2 - 1)  # order 2
+    print(f"mesh-converged plane-strain k: Richardson from our solver at {coarse} and {fine} elements "
+          f"per side")
+    within = None
+    for n in sorted(sizes):
+        err = float(np.abs(peers[n][0] / converged - 1).max())
+        print(f"  peer at {n:5d} elements per side: max |k / k_converged - 1| {100 * err:.4f} %")
+        if within is None and err <= 1e-4:
+            within = n
+    vsu.characterise(design)  # warm up
+    wall, cpu, est = [], [], 0.0
+    for _ in range(reps):
+        dt, r, c = _time(lambda: vsu.characterise(design))
+        wall.append(dt)
+        cpu.append(c)
+    ext = getattr(r, "extrapolation", None)
+    if ext is not None:
+        est = float(np.max(np.abs(np.asarray(ext.stiffness_error_N_per_m) / r.stiffness_N_per_m)))
+    w, c = statistics.median(wall) * 1e3, statistics.median(cpu) * 1e3
+    print(f"default vsu.characterise (part model {r.width_model}, converged): {w:.2f} ms wall, {c:.2f} ms "
+          f"CPU; its own discretisation error estimate max {100 * est:.4f} % in k")
+    if within is None:
+        print("no peer mesh of these sizes is within 0.01 % of mesh-converged k")
+        return
+    _, pw, pc = peers[within]
+    print(f"equal accuracy: peer at {within} elements per side (within 0.01 %) {pw:.2f} ms wall, {pc:.2f} ms "
+          f"CPU: x{pw / w:.1f} wall, x{pc / c:.1f} CPU; load {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":
