@@ -30,9 +30,10 @@ noisy); the k columns are the largest relative difference over the nine loads on
 column is the peer's and our solver's CPU time (``time.process_time``, medians) where the load is high.
 
 Equal accuracy (the last lines): the mesh-converged plane-strain k is our solver's Richardson extrapolation
-from the two largest sizes; the peer's error against it at each size, and the time of the smallest peer
-mesh within 0.01 % at every load, against the default ``vsu.characterise(design)`` (the part model,
-converged by Richardson extrapolation, with its own per-load discretisation error estimate).
+from the two largest sizes up to :data:`ROUND_OFF_SIZE`; the peer's error against it at each size, and the
+time of the smallest peer mesh within 0.01 % at every load, against the default
+``vsu.characterise(design)`` (the part model, converged by Richardson extrapolation, with its own per-load
+discretisation error estimate).
 """
 
 from __future__ import annotations
@@ -52,6 +53,10 @@ from fem.solvers import solve_load_control
 from vsu.design.mesh import build_mesh
 
 LOADS = np.arange(100.0, 1000.0, 100.0)
+#: above this many elements per side the condensed k of either solver carries round-off of 1e-5..1e-4
+#: (measured: successive doublings of our mesh change k by 4x less each up to 1024, then 2e-5 and 2e-4):
+#: the mesh-converged k is extrapolated from the two largest sizes up to it
+ROUND_OFF_SIZE = 1024
 
 
 class PeerFailed(RuntimeError):
@@ -213,7 +218,8 @@ def main() -> None:
 
 def _equal_accuracy(design, sizes, peers, solved, reps):
     """The default characterisation against the cheapest peer mesh within 0.01 % of mesh-converged k."""
-    coarse, fine = sorted(sizes)[-2:]
+    usable = [n for n in sorted(sizes) if n <= ROUND_OFF_SIZE]
+    coarse, fine = (usable or sorted(sizes))[-2:]
     converged = solved[fine] + (solved[fine] - solved[coarse]) / ((fine / coarse) ** 2 - 1)  # order 2
     print(f"mesh-converged plane-strain k: Richardson from our solver at {coarse} and {fine} elements "
           f"per side")
