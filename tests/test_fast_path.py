@@ -3,11 +3,10 @@ fully solved dense curve, and Richardson extrapolation over two meshes against m
 exact elastica."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from cli_helpers import completed
 
 from fem.solvers import solve_load_control
 from tests.fem_helpers import cantilever
@@ -130,8 +129,7 @@ def test_extrapolation_needs_an_even_mesh():
 
 
 def test_cli_reports_the_extrapolation():
-    out = subprocess.run([sys.executable, "-m", "vsu", "characterise", str(REFERENCE), "--extrapolate",
-                          "--elements-per-side", "8", "--json"], capture_output=True, text=True)
+    out = completed("characterise", REFERENCE, "--extrapolate", "--elements-per-side", "8", "--json")
     assert out.returncode == 0, out.stderr
     ext = json.loads(out.stdout)["extrapolation"]
     assert ext["method"] == "richardson" and ext["elements_per_side"] == [4, 8]

@@ -1,8 +1,8 @@
 """The fitted law of a characterised design feeds the joint model (the product's main data flow)."""
 
 import json
-import subprocess
-import sys
+
+from cli_helpers import completed
 
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.joint import table1
@@ -22,9 +22,8 @@ def test_reference_law_reproduces_table1_nearly_as_eq1_does():
 
 
 def test_cli_swtd_with_design():
-    out = subprocess.run([sys.executable, "-m", "vsu", "joint", "swtd", "--torque", "2", "--angle", "0.0524",
-                          "--stiffness", "368.66", "--design", str(REFERENCE), "--json"],
-                         capture_output=True, text=True)
+    out = completed("joint", "swtd", "--torque", "2", "--angle", "0.0524", "--stiffness", "368.66",
+                    "--design", REFERENCE, "--json")  # in-process (tests/cli_helpers.py)
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     feasible = [s for s in d["solutions"] if s["feasible"]]
