@@ -127,6 +127,11 @@ def test_a_candidate_is_what_its_design_file_gives_on_its_own(tmp_path, capsys):
              and d.geometry.envelope_m[1] <= req.envelope.per_unit_m[1])
     assert meets == c["meets_requirement"]
     assert c["binding"] in CHECKS and "free faces" in doc["stress"]
+    # what would make it meet: one requirement value per missed check (the design as found)
+    missed = [k for k in CHECKS if 1 + 1e-9 < m[f"{k}_ratio"] < 1e3]
+    assert len(c["what_would_relax"]) == (0 if c["meets_requirement"] else len(missed))
+    if "envelope_x" in missed:
+        assert any(f"{m['unit_envelope_mm'][0]:.1f} mm" in s for s in c["what_would_relax"])
 
 
 def test_the_search_starts_from_the_reference_scaled_by_first_order_mechanics():

@@ -11,7 +11,7 @@ from ..design.catalogue import available_materials
 from ..design.schema import dump_design_toml
 
 __all__ = ["FILES", "OWNED", "RANKING_RULE", "candidate_name", "candidate_file", "summary_dict",
-           "design_summary_text"]
+           "design_summary_text", "what_would_relax"]
 
 #: the files every ``--out`` folder holds (and the candidates' design files beside them)
 FILES = ("summary.json", "frontier.csv")
@@ -45,16 +45,46 @@ def candidate_file(c, command: str, requirement: str = "the requirement") -> tup
     return candidate_name(c), dump_design_toml(stack_of(d, n) if n > 1 else d)
 
 
+def what_would_relax(req, c) -> list[str]:
+    """The requirement values at which candidate ``c`` (its checks as found) would meet: one per missed
+    check, all together (the design as it is; every other check as it is)."""
+    m, ratios = c.margins, c.evaluation.ratios
+    if c.evaluation.error:
+        return []
+    env = m.get("unit_envelope_mm") or [math.nan, math.nan]
+    said = {
+        "law": lambda: (f"a law tolerance of {100 * m['law_error_max']:.3g} % "
+                        f"(is {100 * req.law.tolerance:g} %)"),
+        "static": lambda: (f"a static safety factor of {m['static_safety_factor']:.3g} "
+                           f"(is {req.static.safety_factor:g})"),
+        "notch": lambda: (f"a notch peak of {m['notch_peak_MPa'] / m['yield_MPa']:.3g} x yield allowed "
+                          f"(is {req.static.notch_limit:g})"),
+        "fatigue": lambda: (f"a fatigue safety factor of {m['fatigue_safety_factor']:.3g} "
+                            f"(is {req.service.fatigue_safety_factor:g})"),
+        "envelope_x": lambda: (f"a unit {env[0]:.1f} mm long along the wire (is "
+                               f"{1e3 * req.envelope.per_unit_m[0]:g} mm)"),
+        "envelope_y": lambda: f"a unit {env[1]:.1f} mm across (is {1e3 * req.envelope.per_unit_m[1]:g} mm)",
+        "along_wire": lambda: (f"{m['stack_length_mm']:.1f} mm along the wire for the stack (is "
+                               f"{1e3 * req.envelope.along_wire_m:g} mm)"),
+    }
+    out = [said[k]() for k, v in ratios.items() if 1.0 + 1e-9 < v < 1e3 and k in said]
+    if not m.get("fatigue_assessed", True):
+        out.append(f"fatigue data of the material for {req.service.cycles:.3g} cycles "
+                   f"({m.get('fatigue_not_assessed_because') or 'none cited'})")
+    return out
+
+
 def _finite(x):
     return None if isinstance(x, float) and not math.isfinite(x) else x
 
 
-def _candidate(c, files: dict) -> dict:
+def _candidate(c, files: dict, req) -> dict:
     m = {k: _finite(v) for k, v in c.margins.items()}
     return {"material": c.material, "process": c.process, "units_in_series": c.units_in_series,
             "meets_requirement": c.meets_requirement, "binding": c.binding, "objective": _finite(
                 c.evaluation.objective), "margins": m, "message": c.message,
             "design_file": files.get(id(c)), "evaluations": c.evaluations,
+            "what_would_relax": [] if c.meets_requirement else what_would_relax(req, c),
             "geometry": {k: _finite(v) for k, v in _geometry(c.design).items()}}
 
 
@@ -73,8 +103,8 @@ def summary_dict(study, files: dict | None = None) -> dict:
     return {"requirement": study.requirement.as_dict(), "objective": study.objective,
             "ranking_rule": RANKING_RULE, "checks": CHECKS, "stress": SURFACE_STRESS,
             "topologies": study.topology_note, "seed": study.seed, "evaluations": study.evaluations,
-            "recommended": None if rec is None else _candidate(rec, files),
-            "candidates": [_candidate(c, files) for c in study.candidates]}
+            "recommended": None if rec is None else _candidate(rec, files, study.requirement),
+            "candidates": [_candidate(c, files, study.requirement) for c in study.candidates]}
 
 
 def _num(x, fmt: str) -> str:
@@ -112,6 +142,12 @@ def design_summary_text(study, files: dict, out: str | None) -> str:
     else:
         first = study.candidates[0] if study.candidates else None
         lines.append("NO DESIGN MEETS THE REQUIREMENT" + (f"; the nearest: {first.message}" if first else ""))
+        relax = what_would_relax(req, first) if first is not None else []
+        if relax:
+            lines.append("it would meet with " + "; ".join(relax) + " (the design as found)")
+        searched = sorted({c.units_in_series for c in study.candidates})
+        lines.append(f"units in series searched: {', '.join(map(str, searched))} (more with "
+                     "--units-in-series; frontier.csv with --out: n_f, length and mass against n)")
     not_assessed = sorted({c.material for c in study.candidates
                            if not c.margins.get("fatigue_assessed", True)})
     if not_assessed:
