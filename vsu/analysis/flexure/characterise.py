@@ -251,7 +251,7 @@ def _solve_meshes(design, loads, t_max, elements_per_side, model, dense_points, 
     n = DEFAULT_ELEMENTS_PER_SIDE if n is None else n
     if n % 2 or n < 4:
         raise InputError("elements_per_side", n, "an even number >= 4 (Richardson extrapolation halves it "
-                         "for the coarse mesh; without --extrapolate, extrapolate=True: one plain mesh)")
+                         "for the coarse mesh; --no-extrapolate, extrapolate=False: one plain mesh)")
     check_model(model)
     stations = [side_stations(design, n // 4)] if n % 4 == 0 else []  # nested: n / 4 (the estimate's),
     if not stations or 4 * (stations[0].size - 1) != n:  # n / 2, n (a very coarse mesh may get a node
