@@ -6,6 +6,8 @@ docs/notes/corner-offsets-and-width.md. SI units.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.sparse import csr_matrix
 
@@ -125,6 +127,35 @@ def _transverse_basis(Y, yf, T, width_m, nu) -> np.ndarray:
     return U[:, ::-1][:, sv > BASIS_RTOL * sv[0]]
 
 
+@functools.lru_cache(maxsize=16)
+def _across(width_m: float, poisson_ratio: float, n_y: int, reduced: bool) -> tuple:
+    """The strip's transverse part: its Hermite space across the half width, the map T from the shapes to
+    it (mean-free; with ``reduced`` the shapes of :func:`_transverse_basis`), the y matrices int N N dy (full)
+    and, in the shapes, int N N, N' N', N'' N'', N'' N. It depends on the width and Poisson's ratio only,
+    so a sweep over thickness, angle or length sets it up once (read-only arrays)."""
+    b2 = width_m / 2
+    edge = min(b2 / n_y, width_m / 100, 0.25e-3)
+    y = b2 - _graded(b2, n_y, edge, False)[::-1]
+    y[0] = 0.0
+    Y = _Hermite1D(y)
+    yf = np.r_[0, np.arange(2, Y.n_dof)]  # no slope at y = 0 (symmetry); the value there from the mean
+    m = Y.load(np.ones_like(Y.w))[yf]
+    T = np.vstack([-m[1:] / m[0], np.eye(yf.size - 1)])
+    if reduced:  # a few transverse shapes instead of the full Hermite space across the width
+        T = T @ _transverse_basis(Y, yf, T, width_m, poisson_ratio)
+
+    def red(a):
+        return T.T @ a[np.ix_(yf, yf)] @ T
+
+    my0_full = Y.matrix(Y.N, Y.N)
+    out = (Y, yf, T, my0_full, red(my0_full), red(Y.matrix(Y.d1, Y.d1)), red(Y.matrix(Y.d2, Y.d2)),
+           red(Y.matrix(Y.d2, Y.N)))
+    for a in (*out[1:], *vars(Y).values()):
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
+    return out
+
+
 class PlateStrip:
     """One side's anticlastic deflection w(x, y) as a Kirchhoff plate strip, clamped in the solid corners.
 
@@ -142,28 +173,15 @@ class PlateStrip:
 
     def __init__(self, length_m, width_m, thickness, youngs_modulus_Pa, poisson_ratio, x_eval,
                  n_x: int = 32, n_y: int = 12, reduced: bool = True):
-        b2 = width_m / 2
-        end, edge = min(length_m / n_x, width_m / 40, 0.25e-3), min(b2 / n_y, width_m / 100, 0.25e-3)
-        y = b2 - _graded(b2, n_y, edge, False)[::-1]
-        y[0] = 0.0
-        self.X, self.Y = X, Y = _Hermite1D(_graded(length_m, n_x, end, True)), _Hermite1D(y)
+        end = min(length_m / n_x, width_m / 40, 0.25e-3)
+        self.X = X = _Hermite1D(_graded(length_m, n_x, end, True))
+        self.Y, yf, T, self.my0_full, my0, my1, my2, cy20 = _across(float(width_m), float(poisson_ratio),
+                                                                   int(n_y), bool(reduced))
         self.E, self.nu, nu = youngs_modulus_Pa, poisson_ratio, poisson_ratio
         self.h_gauss = thickness(X.x)
         dg = self.D_gauss = self._D(self.h_gauss)
-        yf = np.r_[0, np.arange(2, Y.n_dof)]  # no slope at y = 0 (symmetry); the value there from the mean
-        m = Y.load(np.ones_like(Y.w))[yf]
-        T = np.vstack([-m[1:] / m[0], np.eye(yf.size - 1)])
-        if reduced:  # a few transverse shapes instead of the full Hermite space across the width
-            T = T @ _transverse_basis(Y, yf, T, width_m, poisson_ratio)
-        self.T, self.yf = T, yf
-
-        def red(a):
-            return T.T @ a[np.ix_(yf, yf)] @ T
-
-        self.my0_full = Y.matrix(Y.N, Y.N)
-        my0, my1, my2 = red(self.my0_full), red(Y.matrix(Y.d1, Y.d1)), red(Y.matrix(Y.d2, Y.d2))
-        cy20 = red(Y.matrix(Y.d2, Y.N))
-        self.my0 = my0
+        self.T, self.yf, self.my0 = T, yf, my0
+        Y = self.Y
         xf = self.xf = np.arange(2, X.n_dof - 2)  # clamped ends
 
         def xm(a):
