@@ -149,7 +149,7 @@ def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
     assert doc["beam"]["corner_offsets"] == "root" and doc["beam"]["width_model"] == "none"  # plane strain
     assert "Richardson-extrapolated" in doc["beam"]["discretisation"]
     li = doc["load_introduction"]  # stated with its measured sensitivity (issue 18)
-    assert li["model"].startswith("rigid A cut") and li["stiffness_sensitivity_percent"] == {"100 N": -0.065}
+    assert li["model"].startswith("rigid A cut") and li["stiffness_sensitivity_percent"]["100 N"] == -0.070
     assert len(doc["stencil"]["loads_N"][0]) == 7 and doc["stencil"]["loads_N"][0][0] == 0.0
     p = doc["points"][0]
     assert set(p) == {"force_N", "beam_stiffness_N_per_m", "continuum_stiffness_N_per_m",
@@ -177,7 +177,7 @@ def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
                for line in bad.stderr.splitlines()) == 1
     assert "BEYOND the tolerance of 0.5 %" in bad.stdout and "corner offsets none" in bad.stdout
     assert "Kt_A" in bad.stdout
-    assert "load introduction: rigid A cut" in bad.stdout and "-0.065 % at 100 N" in bad.stdout
+    assert "load introduction: rigid A cut" in bad.stdout and "-0.070 % at 100 N" in bad.stdout
     k_beam, k_ccx = (float(x) for x in bad.stdout.splitlines()[2].split()[1:3])  # the 100 N row
     assert 0.5 < 100 * (k_ccx / k_beam - 1) < 2.5  # the corner junction stiffens the part
     assert "warning" in bad.stderr and "differs from the 2d continuum" in bad.stderr

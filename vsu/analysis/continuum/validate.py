@@ -41,17 +41,20 @@ DEFAULT_TOLERANCE_PERCENT = 0.5
 #: beam elements per side of the nominal stresses at the corner sections (interpolated linearly between
 #: element ends: an element is 0.2 mm of the reference's 56 mm side, over which the moment changes by 0.8 %)
 NOMINAL_ELEMENTS_PER_SIDE = 256
-#: how the continuum deck introduces the pull, and what that idealisation is measured to be worth (the deck
-#: has only the rigid cut; the measurement is issue 18's, on its independent 2D continuum of the filleted
-#: reference, uniform_sides and half_angle_33deg profiles: own gmsh mesh and deck, mesh-converged to 0.003 %)
+#: how the continuum deck introduces the pull, and what that idealisation is measured to be worth: the
+#: deck against itself with a uniform traction over the A cut (tests/ccx_load_introduction.py, 2D coarse,
+#: 2026-12-21: k -0.070 / -0.066 % at 100 N falling to +0.001 / +0.036 % at 900 N, delta +0.090..+0.054 /
+#: +0.093..+0.048 % for the reference / uniform_sides), as issue 18 measured it on its independent 2D
+#: continuum (k -0.065 % at 100 N, delta +0.05..+0.08 %)
 LOAD_INTRODUCTION = {
     "model": "rigid A cut: every node of the cut tied to move with its inner end along AC (*EQUATION), the "
              "pull on that node",
     "alternative": "a uniform traction over the A cut",
-    "stiffness_sensitivity_percent": {"100 N": -0.065},
-    "elongation_sensitivity_percent": [0.05, 0.08],
-    "source": "issue 18, measured at c5a14e8 with an independent 2D continuum of the filleted profiles of "
-              "the reference, uniform_sides and half_angle_33deg",
+    "stiffness_sensitivity_percent": {"100 N": -0.070, "900 N": 0.036},
+    "elongation_sensitivity_percent": [0.048, 0.093],
+    "source": "vsu's 2D coarse deck of the reference and uniform_sides against the same deck with the "
+              "traction, tests/ccx_load_introduction.py (issue 18 measured -0.065 % in k at 100 N, "
+              "+0.05..+0.08 % in delta on its own 2D continuum)",
 }
 #: how k is read off the continuum's elongation (vsu.design.rhombus.continuum_deck.load_schedule), and its
 #: own error measured on the beam's curve against its exact tangent (tests/test_continuum_stencil.py)
@@ -122,9 +125,10 @@ class Validation:
         """The deck's load introduction and its measured sensitivity, in one sentence."""
         li = LOAD_INTRODUCTION
         lo, hi = li["elongation_sensitivity_percent"]
-        dk = li["stiffness_sensitivity_percent"]["100 N"]
-        return (f"load introduction: {li['model']}; against {li['alternative']} k moves by {dk:+.3f} % at "
-                f"100 N and delta by +{lo:g}..+{hi:g} % (source: {li['source']})")
+        dk = li["stiffness_sensitivity_percent"]
+        return (f"load introduction: {li['model']}; against {li['alternative']} k moves by "
+                f"{dk['100 N']:+.3f} % at 100 N (up to {dk['900 N']:+.3f} % at 900 N) and delta by "
+                f"+{lo:g}..+{hi:g} % (source: {li['source']})")
 
     @property
     def stencil_text(self) -> str:
