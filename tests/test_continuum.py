@@ -17,7 +17,7 @@ import sys
 import numpy as np
 import pytest
 from ccx_stored import check_design, stored, stored_runner
-from cli_helpers import one_line, run
+from cli_helpers import completed, one_line, run
 
 import vsu.analysis.continuum.validate as validate_module
 from vsu.analysis.continuum.ccx import ccx_available, run_ccx_job
@@ -131,14 +131,19 @@ def test_2d_mesh_refinement_converges():
 
 @needs_ccx
 @pytest.mark.ccx
-def test_validate_cli_json_csv_and_exit_statuses(tmp_path):
-    """The reference against the 2D continuum at 100..300 N. With the rigid corner offsets (the default) the
-    beam is within 0.2 % of the part (issue 12: within 0.1 % of converged 2D runs), exit 0 at --tolerance 0.2;
-    without them (``--corner-offsets none``: no corner junction; at 100..200 N, 6 load steps instead of 8)
-    about +1.3 % in k at 100 N, beyond 0.5 %: exit 1."""
+def test_validate_cli_json_csv_and_exit_statuses(tmp_path, monkeypatch):
+    """The reference against the 2D continuum. With the rigid corner offsets (the default) the beam is within
+    0.2 % of the part at 100, 500 and 900 N (issue 12: within 0.1 % of converged 2D runs), exit 0 at
+    --tolerance 0.2, with its JSON and files: in-process, against ccx's stored run of this deck
+    (tests/data/ccx_run_2d_coarse_stress.json, tests/ccx_stored.py). Without them (``--corner-offsets none``:
+    no corner junction; at 100..200 N, 6 load steps) about +1.3 % in k at 100 N, beyond 0.5 %: exit 1, with
+    ccx run live in a real process, its files kept (--keep)."""
     out = tmp_path / "v"
-    done = _vsu("validate", REFERENCE, "--loads", "100:300:100", "--tolerance", "0.2", "--json", "--out",
-                str(out))
+    check_design("2d_coarse_stress", load_design(REFERENCE))
+    with monkeypatch.context() as m:
+        m.setattr(validate_module, "run_continuum", stored_runner("2d_coarse_stress"))
+        done = completed("validate", REFERENCE, "--loads", "100,500,900", "--tolerance", "0.2", "--json",
+                         "--out", out)
     assert done.returncode == 0, done.stderr
     doc = json.loads(done.stdout)
     for key in ("design", "continuum", "mesh", "element", "n_elements", "loads_N", "tolerance_percent",
