@@ -99,8 +99,9 @@ def test_a_candidate_is_what_its_design_file_gives_on_its_own(tmp_path, capsys):
     out = tmp_path / "found"
     status, stdout, err = run(["design", str(PAPER), "--materials", "maraging_steel",
                                "--units-in-series", "1", "--max-evaluations", "12", "--workers", "1",
-                               "--json", "--out", str(out), "--quiet"], capsys)
+                               "--json", "--out", str(out)], capsys)
     assert status in (0, 1), err
+    assert "starts" not in err and "\r" not in err  # no progress bar when stderr is not a terminal
     doc = json.loads(stdout)
     assert set(doc) >= {"requirement", "recommended", "candidates"}
     (c,) = doc["candidates"]

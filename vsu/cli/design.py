@@ -1,7 +1,7 @@
 """``vsu design REQUIREMENT.toml``: the part that meets a requirement, for every material and number of
 units in series, ranked (a candidate that misses a requirement never ranks above one that meets it).
 
-Progress (tqdm) goes to stderr. ``--out DIR`` writes every candidate's design file (provenance: the command)
+Progress (tqdm) goes to stderr on a terminal (as every command's; off with ``--quiet``). ``--out DIR`` writes every candidate's design file (provenance: the command)
 and ``summary.json`` and ``frontier.csv`` as one folder transaction. Exit status 0 when a design meets the
 requirement, 1 when none does (the nearest ones and what binds are printed), 2 bad input (nothing written).
 """
@@ -14,6 +14,7 @@ import sys
 
 from ..errors import InputError
 from ..output import FolderOutput
+from ..report.progress import ProgressBar
 from ._common import EXECUTOR_FLAGS, add_executor_options, executor_of, positive_int, print_json
 
 __all__ = ["register", "parse_units"]
@@ -90,24 +91,20 @@ def run(args) -> int:
         out.check()  # before any work
     base = load_design(args.base)
     command = "vsu design " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["design"] else "vsu design"
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=None, desc="vsu design: starts", unit="start", file=sys.stderr, leave=False)
+    bar: list = []  # the progress bar (on a terminal only, as every command's), made at the first report
 
     def progress(done: int, total: int) -> None:
-        if bar is not None:
-            bar.total = total
-            bar.n = done
-            bar.refresh()
+        if not bar:
+            bar.extend([ProgressBar(total, desc="vsu design: starts", quiet=args.quiet, unit="start"), 0])
+        bar[0].update(done - bar[1])
+        bar[1] = done
 
     with executor_of(args) as info:
         study = design_study(req, base, materials=mats, units=units, objective=args.objective,
                              max_evaluations=args.max_evaluations, starts=args.starts, seed=args.seed,
                              info=info, progress=progress)
-    if bar is not None:
-        bar.close()
+    if bar:
+        bar[0].close()
     files = {}
     if out is not None:
         with out.transaction() as tmp:
