@@ -1,8 +1,9 @@
 """``vsu design REQUIREMENT.toml``: the part that meets a requirement, for every material and number of
 units in series, ranked (a candidate that misses a requirement never ranks above one that meets it).
 
-Progress (tqdm) goes to stderr on a terminal (as every command's; off with ``--quiet``). ``--out DIR`` writes every candidate's design file (provenance: the command)
-and ``summary.json`` and ``frontier.csv`` as one folder transaction. Exit status 0 when a design meets the
+Progress (tqdm) goes to stderr on a terminal (as every command's; off with ``--quiet``). ``--out DIR``
+writes every candidate's design file (provenance: the command) and ``summary.json`` and ``frontier.csv`` as
+one folder transaction. Exit status 0 when a design meets the
 requirement, 1 when none does (the nearest ones and what binds are printed), 2 bad input (nothing written).
 """
 
