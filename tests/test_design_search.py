@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from pypdf import PdfReader
 
 import vsu
 from tests.cli_helpers import one_line, run
@@ -108,6 +109,8 @@ def test_a_candidate_is_what_its_design_file_gives_on_its_own(tmp_path, capsys):
     assert set(c) >= {"material", "units_in_series", "meets_requirement", "binding", "margins", "design_file"}
     assert (status == 0) == (doc["recommended"] is not None) == c["meets_requirement"]
     assert json.loads((out / "summary.json").read_text())["candidates"][0]["design_file"] == c["design_file"]
+    frontier = PdfReader(out / "frontier.pdf")  # the frontier plot: one page, the material in its legend
+    assert len(frontier.pages) == 1 and "maraging_steel" in frontier.pages[0].extract_text()
     # the design file alone, characterised and assessed here, gives the margins the search reported
     req = load_requirement(PAPER)
     d = vsu.load_design(out / c["design_file"])

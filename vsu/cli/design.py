@@ -117,6 +117,7 @@ def run(args) -> int:
             summary = summary_dict(study, files)
             (tmp / "summary.json").write_text(_json(summary))
             (tmp / "frontier.csv").write_text(_frontier_csv(study))
+            _frontier_pdf(tmp / "frontier.pdf", study, req)
     if args.json:
         print_json(summary_dict(study, files))
     else:
@@ -139,3 +140,11 @@ def _frontier_csv(study) -> str:
     w.writeheader()
     w.writerows(rows)
     return buf.getvalue()
+
+
+def _frontier_pdf(path, study, req) -> None:
+    from ..analysis.studies.design_study import frontier
+    from ..report.frontier_plot import write_frontier_pdf
+
+    write_frontier_pdf(path, frontier(study), req.service.fatigue_safety_factor,
+                       req.envelope.along_wire_m * 1e3, req.name)

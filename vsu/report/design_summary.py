@@ -14,7 +14,7 @@ __all__ = ["FILES", "OWNED", "RANKING_RULE", "candidate_name", "candidate_file",
            "design_summary_text", "what_would_relax"]
 
 #: the files every ``--out`` folder holds (and the candidates' design files beside them)
-FILES = ("summary.json", "frontier.csv")
+FILES = ("summary.json", "frontier.csv", "frontier.pdf")
 #: the names a previous run may have left: replaced, not kept
 OWNED = tuple(f"{m}_{n}.toml" for m in available_materials() for n in range(1, 9))
 RANKING_RULE = ("a candidate that meets every requirement ranks above every one whose fatigue is not "
@@ -147,7 +147,8 @@ def design_summary_text(study, files: dict, out: str | None) -> str:
             lines.append("it would meet with " + "; ".join(relax) + " (the design as found)")
         searched = sorted({c.units_in_series for c in study.candidates})
         lines.append(f"units in series searched: {', '.join(map(str, searched))} (more with "
-                     "--units-in-series; frontier.csv with --out: n_f, length and mass against n)")
+                     "--units-in-series; frontier.csv and frontier.pdf with --out: n_f, length and mass "
+                     "against n)")
     not_assessed = sorted({c.material for c in study.candidates
                            if not c.margins.get("fatigue_assessed", True)})
     if not_assessed:
@@ -155,5 +156,5 @@ def design_summary_text(study, files: dict, out: str | None) -> str:
                      + ", ".join(not_assessed))
     lines.append(f"ranking: {RANKING_RULE}")
     if out:
-        lines.append(f"written: {out}/ ({len(files)} design files, summary.json, frontier.csv)")
+        lines.append(f"written: {out}/ ({len(files)} design files, summary.json, frontier.csv, frontier.pdf)")
     return "\n".join(lines)
