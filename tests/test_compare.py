@@ -231,6 +231,8 @@ def test_cli_table_json_and_out(variant_dir, tmp_path, capsys):
     for row in d["variants"]:
         got = frame.set_index("variant").loc[row["label"]]
         assert math.isclose(got["range"], row["metrics"]["range"], rel_tol=1e-5)  # CSV: 6 digits
+        assert row["width_model"] == got["width_model"] and row["discretisation"]["elements_per_side"] == N
+        assert row["discretisation"]["extrapolated"] is False  # a given mesh: solved as given
     assert (out / "characterisation_points.csv").is_file()
     assert not list(out.glob(".vsu-report-*"))
 

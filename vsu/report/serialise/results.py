@@ -262,6 +262,8 @@ def _(v: Variant) -> dict:
             "stage": v.stage, "reason": v.reason, "design": None if v.design is None else to_dict(v.design),
             "metrics": None if v.metrics is None else metrics_row(v.metrics),
             "stress_measure": None if v.result is None else v.result.stress_measure,
+            "width_model": None if v.result is None else v.result.model_name,
+            "discretisation": None if v.result is None else discretisation_dict(v.result),
             "fatigue": None if v.fatigue is None else to_dict(v.fatigue)}
 
 
