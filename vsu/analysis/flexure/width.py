@@ -243,14 +243,17 @@ def out_of_range_warning(design, label: str, beta=None) -> str:
             f"strip, E instead of E / (1 - nu^2)) to +1 % (wide strips, measured) of it")
 
 
-def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE):
+def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE, linear_below: float = 0.0):
     """k_width / k and delta_width / delta of the quarter beam ``mesh`` at the tensions ``loads`` (> 0)
     [-], Searle's beta at the most curved element, and the fixed point's iterations.
 
     At each load t the beam is solved at t (1 -+ :data:`REL_STEP`) with the plate strip's Delta M as
     self-equilibrated element moments, iterated to a fixed point (Delta M changing by less than
     ``tolerance`` of the largest moment); the ratios are those of the central differences (and the means)
-    of delta with and without Delta M on that same stencil, so that the stencil's error cancels.
+    of delta with and without Delta M on that same stencil, so that the stencil's error cancels. At a
+    load up to ``linear_below`` [N] (the limit at zero load, where beam and strip are linear: delta is
+    proportional to t with and without the width) both ratios come from the fixed point at t (1 -
+    REL_STEP) alone: k_width / k = delta / delta_width.
     """
     strip, gauss_el = _strip_of(design, mesh)
     force = np.asarray(loads, float)
@@ -266,7 +269,11 @@ def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE):
             beam.work.q[:] = plain[2 * i].q
             strip.reset()  # a new load: factorised at its start (refining the last load's factor stalls)
             lo, its_lo = _fixed_point(beam, strip, gauss_el, levels[2 * i], it, dm, tolerance)
-            hi, its_hi = _fixed_point(beam, strip, gauss_el, levels[2 * i + 1], it, dm, tolerance)
+            if force[i] <= linear_below:
+                up = (1 + REL_STEP) / (1 - REL_STEP)  # delta proportional to t
+                hi, its_hi, hi0 = lo * up, 0, lo0 * up
+            else:
+                hi, its_hi = _fixed_point(beam, strip, gauss_el, levels[2 * i + 1], it, dm, tolerance)
             kr.append((hi0 - lo0) / (hi - lo))
             dr.append((hi + lo) / (hi0 + lo0))
             beta.append(float(np.max(searle_beta(design.geometry.width_m, h, 0.5 * (klo + khi)))))
@@ -293,8 +300,10 @@ def width_ratios_on_levels(design, mesh, levels, t_min: float, tolerance: float 
         nodes = np.r_[0.0, t_min / 3.0, 2.0 * t_min / 3.0,
                       t_min + (t_max - t_min) * np.asarray(NODE_STEPS, float) / 8.0]
     positive = nodes[nodes > 0]
-    nodes[nodes <= 0] = ZERO_LOAD_FRACTION * positive.min()  # the ratios' limit at zero load
-    kr, dr, beta, its = width_ratios(design, mesh, nodes, tolerance)
+    zero = ZERO_LOAD_FRACTION * positive.min()
+    linear = zero if np.any(nodes <= 0) else 0.0
+    nodes[nodes <= 0] = zero  # the ratios' limit at zero load
+    kr, dr, beta, its = width_ratios(design, mesh, nodes, tolerance, linear)
     if levels.size <= 8:
         return kr, dr, beta, its
     s = np.sqrt(np.maximum(levels, nodes[0]))
