@@ -251,9 +251,10 @@ def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE, line
     self-equilibrated element moments, iterated to a fixed point (Delta M changing by less than
     ``tolerance`` of the largest moment); the ratios are those of the central differences (and the means)
     of delta with and without Delta M on that same stencil, so that the stencil's error cancels. At a
-    load up to ``linear_below`` [N] (the limit at zero load, where beam and strip are linear: delta is
+    load up to ``linear_below`` [N] (standing for the limit at zero load, where delta is nearly
     proportional to t with and without the width) both ratios come from the fixed point at t (1 -
-    REL_STEP) alone: k_width / k = delta / delta_width.
+    REL_STEP) alone, k_width / k = delta / delta_width: the secant ratio, about half as far from the
+    t -> 0 limit as the stencil's tangent ratio (the reference at 0.033 N: 1.7e-6 apart).
     """
     strip, gauss_el = _strip_of(design, mesh)
     force = np.asarray(loads, float)
