@@ -222,9 +222,20 @@ def build_report(variants: Iterable[Design | str | os.PathLike] | str | os.PathL
     date = report_date() if date is None else date
     study = run_study(variants, reference, settings, progress, requirement=requirement)
     out = Path(out_dir) if out_dir is not None else default_report_dir()
-    rep = ReportResult(**{f.name: getattr(study, f.name) for f in dataclasses.fields(Study)}, out_dir=out,
-                       date=date, part=part_study(study, measured, progress), **arm_section(study, progress))
-    return write_report(rep, progress, output=output)
+    return _finish(study, out, date, measured, progress, output)
+
+
+def _finish(study: Study, out: Path, date: datetime, measured, progress: Progress | None,
+            output: FolderOutput) -> ReportResult:
+    """The part, the arm section and the files of ``study``'s report; the PDF's first pages, which need the
+    study only, drawn meanwhile in a second process (:func:`vsu.report.plots.drawing_ahead`)."""
+    from . import plots
+
+    fields = {f.name: getattr(study, f.name) for f in dataclasses.fields(Study)}
+    with plots.drawing_ahead(ReportResult(**fields, out_dir=out, date=date), date) as ahead:
+        rep = ReportResult(**fields, out_dir=out, date=date, part=part_study(study, measured, progress),
+                           **arm_section(study, progress))
+        return write_report(rep, progress, output=output, ahead=ahead)
 
 
 def arm_section(study: Study, progress: Progress | None = None) -> dict:
@@ -263,7 +274,7 @@ def _frames(rep: ReportResult) -> dict:
 
 
 def write_report(rep: ReportResult, progress: Progress | None = None,
-                 output: FolderOutput | None = None) -> ReportResult:
+                 output: FolderOutput | None = None, ahead=None) -> ReportResult:
     """Write every file of ``rep`` into a temporary folder beside ``rep.out_dir``, then swap it in (one
     transaction, :class:`vsu.output.FolderOutput`).
 
@@ -273,6 +284,8 @@ def write_report(rep: ReportResult, progress: Progress | None = None,
     progress : callable, optional
     output : FolderOutput, optional
         The output (default :func:`report_output` of ``rep.out_dir``).
+    ahead : vsu.report.plots.Ahead, optional
+        The PDF's first pages, started by :func:`vsu.report.plots.drawing_ahead` on ``rep``'s study.
 
     Returns
     -------
@@ -303,7 +316,7 @@ def write_report(rep: ReportResult, progress: Progress | None = None,
                                           encoding="utf-8")
         if progress:
             progress(f"writing the PDF ({len(plots.PAGE_TITLES)} pages) ...")
-        plots.write_pdf(tmp / "vsu_report.pdf", final, rep.date)
+        plots.write_pdf(tmp / "vsu_report.pdf", final, rep.date, ahead)
         if measured:
             from .manufacturing import law_csv_text
 

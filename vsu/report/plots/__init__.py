@@ -14,6 +14,8 @@ import contextlib
 import os
 import sys
 import traceback
+from collections.abc import Iterator
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
@@ -31,7 +33,7 @@ from .part import drawing_page, measured_page, tolerance_page
 from .shapes import reference_shapes_page, stress_page, variant_shapes_page
 from .style import fewer_ticks, new_page, pdf_style, text_block, variant_styles
 
-__all__ = ["PAGE_TITLES", "write_pdf", "draw_page", "page_number"]
+__all__ = ["PAGE_TITLES", "write_pdf", "drawing_ahead", "Ahead", "draw_page", "page_number"]
 
 #: page titles, in order (the tests look for them)
 PAGE_TITLES = (
@@ -107,8 +109,10 @@ def draw_page(number: int, rep, date: datetime, styles=None):
     return fig
 
 
-#: pages 1..SPLIT-1 are drawn in this process, SPLIT.. in a second one (each about half the drawing)
-SPLIT = 8
+#: pages 1..SPLIT-1 need the study only (not the part, the arm nor the file list): :func:`drawing_ahead` draws
+#: them in a forked process while this one computes the part and the arm section, then draws SPLIT.. (by
+#: each page's measured cost the two processes finish about together)
+SPLIT = 13
 
 
 def _render(path: Path, rep, date: datetime, numbers, styles) -> None:
@@ -179,11 +183,48 @@ def _stop(pid: int) -> None:
             os.waitpid(pid, 0)
 
 
-def write_pdf(path: str | Path, rep, date: datetime) -> Path:
+@dataclass
+class Ahead:
+    """Pages 1..SPLIT-1 drawn ahead (:func:`drawing_ahead`): their PDF, the child drawing it (None: not
+    forked, or already reaped) and the variants' styles."""
+
+    path: Path
+    styles: dict
+    pid: int | None = None
+
+
+@contextlib.contextmanager
+def drawing_ahead(rep, date: datetime) -> Iterator[Ahead]:
+    """Start drawing pages 1..SPLIT-1 of ``rep`` (a study: they need nothing else) in a forked process where
+    :func:`_parallel` allows; pass what this yields to :func:`write_pdf`. On leaving (an error, an
+    interrupt), a child still drawing is killed and reaped, and its working folder removed."""
+    import gc
+    import tempfile
+
+    import matplotlib.backends.backend_pdf  # noqa: F401 - imported once, before a fork
+
+    styles = variant_styles(rep.comparison)
+    with tempfile.TemporaryDirectory(prefix=".vsu-pdf-") as tmp:
+        ahead = Ahead(Path(tmp) / "first.pdf", styles)
+        try:
+            if _parallel():
+                gc.freeze()  # the child's figures make many short-lived objects: gc leaves the study's
+                try:
+                    with deferred_signals():  # the child's pid is never lost to an interrupt
+                        ahead.pid = _render_forked(ahead.path, rep, date, range(1, SPLIT), styles)
+                finally:
+                    gc.unfreeze()
+            yield ahead
+        finally:
+            if ahead.pid is not None:
+                _stop(ahead.pid)
+
+
+def write_pdf(path: str | Path, rep, date: datetime, ahead: Ahead | None = None) -> Path:
     """Write the report's PDF to ``path`` (not atomically: the caller writes into a temporary directory).
 
-    The pages are drawn in two halves, each into a PDF of its own (the second in a forked process where
-    :func:`_parallel` allows: about half the time on two cores), then joined
+    Pages 1..SPLIT-1 are drawn ahead (:func:`drawing_ahead`: in a forked process where :func:`_parallel`
+    allows, while this one draws the rest), each part into a PDF of its own, then joined
     (:func:`vsu.report.pdfmerge.merge_pdfs`); the bytes are the same either way.
 
     Parameters
@@ -193,6 +234,8 @@ def write_pdf(path: str | Path, rep, date: datetime) -> Path:
         The computed report (files may still be empty).
     date : datetime
         Shown on the title page and stored as the PDF's creation date.
+    ahead : Ahead, optional
+        Pages 1..SPLIT-1 already started by :func:`drawing_ahead` (default: started here).
 
     Returns
     -------
@@ -201,33 +244,27 @@ def write_pdf(path: str | Path, rep, date: datetime) -> Path:
     import gc
     import tempfile
 
-    import matplotlib.backends.backend_pdf  # noqa: F401 - imported once, before a fork
-
+    if ahead is None:
+        with drawing_ahead(rep, date) as ahead:
+            return write_pdf(path, rep, date, ahead)
     path = Path(path)
-    styles = variant_styles(rep.comparison)
-    halves = (range(1, SPLIT), range(SPLIT, len(PAGE_TITLES) + 1))
     # the figures make many short-lived objects: let the garbage collector leave the study's alone while
     # they are drawn (10-20 % of the PDF's time), and give them back to it afterwards
     gc.freeze()
     try:
         with tempfile.TemporaryDirectory(prefix=".vsu-pdf-", dir=path.parent) as tmp:
-            parts = [Path(tmp) / "first.pdf", Path(tmp) / "second.pdf"]
-            with deferred_signals():  # the child's pid is never lost to an interrupt
-                pid = _render_forked(parts[1], rep, date, halves[1], styles) if _parallel() else None
-            try:
-                _render(parts[0], rep, date, halves[0], styles)
-                status = os.waitpid(pid, 0)[1] if pid is not None else 0
-            except BaseException:  # an error or an interrupt: no child goes on drawing into the folder
-                if pid is not None:
-                    _stop(pid)
-                raise
-            if pid is None:
-                _render(parts[1], rep, date, halves[1], styles)
-            elif status != 0:
-                error = parts[1].with_suffix(".error")
-                detail = error.read_text(encoding="utf-8") if error.exists() else f"exit status {status}"
-                raise RuntimeError(f"drawing pages {SPLIT}..{len(PAGE_TITLES)} of the PDF failed:\n{detail}")
-            merge_pdfs(parts, path)
+            second = Path(tmp) / "second.pdf"
+            _render(second, rep, date, range(SPLIT, len(PAGE_TITLES) + 1), ahead.styles)
+            if ahead.pid is None:
+                _render(ahead.path, rep, date, range(1, SPLIT), ahead.styles)
+            else:
+                status = os.waitpid(ahead.pid, 0)[1]
+                ahead.pid = None
+                if status != 0:
+                    error = ahead.path.with_suffix(".error")
+                    detail = error.read_text(encoding="utf-8") if error.exists() else f"exit status {status}"
+                    raise RuntimeError(f"drawing pages 1..{SPLIT - 1} of the PDF failed:\n{detail}")
+            merge_pdfs([ahead.path, second], path)
     finally:
         gc.unfreeze()
     return path
