@@ -15,7 +15,7 @@ from ..paper import PAPER_LOADS_N
 __all__ = ["PAPER_LOADS_TEXT", "elements_per_side", "positive_int", "parse_loads", "parse_law", "as_flags",
            "print_json", "add_executor_options", "executor_of", "EXECUTOR_FLAGS", "add_min_safety_factor",
            "add_loads", "print_warnings", "parse_quantity", "add_fatigue_options", "parse_tension_cycle",
-           "FATIGUE_FLAGS", "design_of", "add_corner_offsets", "add_width_model"]
+           "FATIGUE_FLAGS", "design_of", "add_corner_offsets", "add_width_model", "progress_lines"]
 
 #: API fields of the fatigue options -> the options
 FATIGUE_FLAGS = {"tension_cycle": "--tension-cycle", "tension_cycle_N": "--tension-cycle",
@@ -223,6 +223,18 @@ def print_warnings(command: str, warnings) -> None:
     """Each warning on stderr as ``vsu COMMAND: warning: ...``."""
     for w in warnings:
         print(f"vsu {command}: warning: {w}", file=sys.stderr)
+
+
+def progress_lines(quiet: bool):
+    """The progress callback of a command: each line on stderr, or None with ``--quiet``."""
+    return None if quiet else _progress_line
+
+
+def _progress_line(text: str) -> None:
+    # one write: an interrupt lands before the line or after its newline, never between them (print()
+    # writes the text and the newline apart, and the "interrupted" message then ran on after the text)
+    sys.stderr.write(f"{text}\n")
+    sys.stderr.flush()
 
 
 def positive_int(text: str) -> int:

@@ -21,6 +21,7 @@ from ._common import (
     parse_tension_cycle,
     print_json,
     print_warnings,
+    progress_lines,
 )
 
 __all__ = ["register"]
@@ -65,7 +66,7 @@ def run(args) -> int:
     cycle = parse_tension_cycle(args.tension_cycle, t_max_N=max(loads))
     if args.out:
         comparison_output(args.out).check()  # before any work
-    progress = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
+    progress = progress_lines(args.quiet)
     comp = compare(args.designs, loads_N=loads, elements_per_side=args.elements_per_side,
                    rank_by=args.rank_by, progress=progress, min_safety_factor=args.min_safety_factor,
                    tension_cycle_N=cycle, fatigue_criterion=args.fatigue_criterion,

@@ -25,6 +25,7 @@ from ._common import (
     elements_per_side,
     parse_tension_cycle,
     print_json,
+    progress_lines,
 )
 
 __all__ = ["register"]
@@ -80,7 +81,7 @@ def run(args) -> int:
     from ..report.writer import build_report
 
     cycle = parse_tension_cycle(args.tension_cycle, t_max_N=max(PAPER_LOADS_N))
-    progress = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
+    progress = progress_lines(args.quiet)
     rep = build_report(args.variants, args.out, reference=args.reference,
                        elements_per_side=args.elements_per_side, dx=args.dx, rank_by=args.rank_by,
                        progress=progress, min_safety_factor=args.min_safety_factor, ccx=args.ccx,
