@@ -15,7 +15,6 @@ import sys
 
 from ..errors import InputError
 from ..output import FolderOutput
-from ..report.progress import ProgressBar
 from ._common import EXECUTOR_FLAGS, add_executor_options, executor_of, positive_int, print_json
 
 __all__ = ["register", "parse_units"]
@@ -96,6 +95,9 @@ def run(args) -> int:
 
     def progress(done: int, total: int) -> None:
         if not bar:
+            # here, not at the top: vsu.report loads scipy, which must wait for the environment's check
+            from ..report.progress import ProgressBar
+
             bar.extend([ProgressBar(total, desc="vsu design: starts", quiet=args.quiet, unit="start"), 0])
         bar[0].update(done - bar[1])
         bar[1] = done
