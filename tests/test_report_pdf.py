@@ -156,7 +156,7 @@ def test_pdf_renders_and_its_comparison_page_reads_right(report, tmp_path):
 
 
 def test_the_halves_drawn_in_two_processes_join_into_the_same_pdf(report, tmp_path, monkeypatch):
-    """Pages 1-12 and 13-20 are drawn apart (in a forked process where possible) and joined: the file is the
+    """Pages 1-11 and 12-20 are drawn apart (in a forked process where possible) and joined: the file is the
     same whether or not a second process drew, and every page is there, in order."""
     import pypdf
 

@@ -109,10 +109,10 @@ def draw_page(number: int, rep, date: datetime, styles=None):
     return fig
 
 
-#: pages 1..SPLIT-1 need the study only (not the part, the arm nor the file list): :func:`drawing_ahead` draws
-#: them in a forked process while this one computes the part and the arm section, then draws SPLIT.. (by
+#: pages 1..SPLIT-1 need the study only (so do 12-15; 16-20 need the part, the arm): :func:`drawing_ahead`
+#: draws them in a forked process while this one computes the part and the arm section, then SPLIT.. (by
 #: each page's measured cost the two processes finish about together)
-SPLIT = 13
+SPLIT = 12
 
 
 def _render(path: Path, rep, date: datetime, numbers, styles) -> None:
