@@ -255,9 +255,10 @@ class EventMonitor:
                 size = g.nodes.size
                 line[e, :2], line[e, 2:] = g.point, g.normal
             ptr[e + 1] = ptr[e] + size
-        if len(lines) == 1:
-            g = lines[0]
-            return CompiledEvents(kind, terminal, ptr, g.nodes, g.elements, g.offsets, g._xy, line)
+        if len(lines) == 1:  # copies: the line's arrays are read-only, which numba types apart from the
+            g = lines[0]     # writable ones of the other cases (one more compilation of load control's loop)
+            return CompiledEvents(kind, terminal, ptr, g.nodes.copy(), g.elements.copy(), g.offsets.copy(),
+                                  g._xy, line)
         if lines:
             nodes = np.concatenate([g.nodes for g in lines])
             elements = np.concatenate([g.elements for g in lines])

@@ -110,7 +110,7 @@ def solve_load_control(model: Model, load_factors: Sequence[float], *, tolerance
         Bad arguments, or the model is a mechanism.
     """
     tol = tolerances or _DEFAULT_TOLERANCES
-    levels = np.asarray(load_factors, dtype=float).reshape(-1)
+    levels = np.array(load_factors, dtype=float).reshape(-1)  # a writable copy: numba types read-only apart
     if levels.size == 0 or not np.all(np.isfinite(levels)):
         raise ModelError("load_factors", "expected a non-empty sequence of finite load factors")
     if max_increment is not None and not (max_increment > 0):
