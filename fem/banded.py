@@ -244,19 +244,25 @@ def _singular_scan(bt, M, u, lu):
     return -1, 0.0, 0.0
 
 
-@jit
-def cholesky_factor_into(bt, U):
-    """Cholesky (:func:`cholesky_into`) with the singular-pivot rule (:func:`fem.linalg.singular_pivot`).
-
-    Returns ``(code, k, pivot, diagonal)``: CHOLESKY, NOT_POSITIVE_DEFINITE (``k`` the equation whose pivot
-    was not positive) or SINGULAR (``k``, its pivot and diagonal entry)."""
-    info = cholesky_into(bt, U)
+@inline
+def _cholesky_outcome(bt, U, info):
+    """``(code, k, pivot, diagonal)`` of a Cholesky into ``U`` that returned ``info``: NOT_POSITIVE_DEFINITE
+    (``k`` = ``info``), SINGULAR by :func:`_singular_scan`, else CHOLESKY."""
     if info >= 0:
         return NOT_POSITIVE_DEFINITE, info, 0.0, 0.0
     k, pivot, diagonal = _singular_scan(bt, U, bt.shape[1] - 1, False)
     if k >= 0:
         return SINGULAR, k, pivot, diagonal
     return CHOLESKY, -1, 0.0, 0.0
+
+
+@jit
+def cholesky_factor_into(bt, U):
+    """Cholesky (:func:`cholesky_into`) with the singular-pivot rule (:func:`fem.linalg.singular_pivot`).
+
+    Returns ``(code, k, pivot, diagonal)``: CHOLESKY, NOT_POSITIVE_DEFINITE (``k`` the equation whose pivot
+    was not positive) or SINGULAR (``k``, its pivot and diagonal entry)."""
+    return _cholesky_outcome(bt, U, cholesky_into(bt, U))
 
 
 @jit
@@ -299,13 +305,7 @@ def cholesky_rows_into(bt, U):
 @jit
 def cholesky_rows_factor_into(bt, U):
     """:func:`cholesky_factor_into` by :func:`cholesky_rows_into` (wide bands)."""
-    info = cholesky_rows_into(bt, U)
-    if info >= 0:
-        return NOT_POSITIVE_DEFINITE, info, 0.0, 0.0
-    k, pivot, diagonal = _singular_scan(bt, U, bt.shape[1] - 1, False)
-    if k >= 0:
-        return SINGULAR, k, pivot, diagonal
-    return CHOLESKY, -1, 0.0, 0.0
+    return _cholesky_outcome(bt, U, cholesky_rows_into(bt, U))
 
 
 @jit
