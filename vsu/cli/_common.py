@@ -15,7 +15,8 @@ from ..paper import PAPER_LOADS_N
 __all__ = ["PAPER_LOADS_TEXT", "elements_per_side", "positive_int", "parse_loads", "parse_law", "as_flags",
            "print_json", "add_executor_options", "executor_of", "EXECUTOR_FLAGS", "add_min_safety_factor",
            "add_loads", "print_warnings", "parse_quantity", "add_fatigue_options", "parse_tension_cycle",
-           "FATIGUE_FLAGS", "design_of", "add_corner_offsets", "add_width_model", "progress_lines"]
+           "FATIGUE_FLAGS", "design_of", "add_corner_offsets", "add_width_model", "progress_lines",
+           "ProgressCallback"]
 
 #: API fields of the fatigue options -> the options
 FATIGUE_FLAGS = {"tension_cycle": "--tension-cycle", "tension_cycle_N": "--tension-cycle",
@@ -235,6 +236,27 @@ def _progress_line(text: str) -> None:
     # writes the text and the newline apart, and the "interrupted" message then ran on after the text)
     sys.stderr.write(f"{text}\n")
     sys.stderr.flush()
+
+
+class ProgressCallback:
+    """``progress(done, total)`` of a job onto a :class:`~vsu.report.progress.ProgressBar` (on a terminal
+    only, off with ``quiet``), made at the first call, when the total is known; ``close()`` at the end."""
+
+    def __init__(self, quiet: bool, desc: str, unit: str):
+        self.quiet, self.desc, self.unit, self.bar, self.done = quiet, desc, unit, None, 0
+
+    def __call__(self, done: int, total: int) -> None:
+        # imported here: vsu.report loads scipy, which must wait for the environment's check in main()
+        from ..report.progress import ProgressBar
+
+        if self.bar is None:
+            self.bar = ProgressBar(total, desc=self.desc, quiet=self.quiet, unit=self.unit)
+        self.bar.update(max(0, done - self.done))
+        self.done = max(done, self.done)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def positive_int(text: str) -> int:

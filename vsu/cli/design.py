@@ -15,7 +15,14 @@ import sys
 
 from ..errors import InputError
 from ..output import FolderOutput
-from ._common import EXECUTOR_FLAGS, add_executor_options, executor_of, positive_int, print_json
+from ._common import (
+    EXECUTOR_FLAGS,
+    ProgressCallback,
+    add_executor_options,
+    executor_of,
+    positive_int,
+    print_json,
+)
 
 __all__ = ["register", "parse_units"]
 
@@ -91,25 +98,17 @@ def run(args) -> int:
         out.check()  # before any work
     base = load_design(args.base)
     command = "vsu design " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["design"] else "vsu design"
-    bar: list = []  # the progress bar (on a terminal only, as every command's), made at the first report
-
-    def progress(done: int, total: int) -> None:
-        if not bar:
-            # here, not at the top: vsu.report loads scipy, which must wait for the environment's check
-            from ..report.progress import ProgressBar
-
-            bar.extend([ProgressBar(total, desc="vsu design: starts", quiet=args.quiet, unit="start"), 0])
-        bar[0].update(done - bar[1])
-        bar[1] = done
-
+    progress = ProgressCallback(args.quiet, "vsu design: starts", "start")
     with executor_of(args) as info:
         study = design_study(req, base, materials=mats, units=units, objective=args.objective,
                              max_evaluations=args.max_evaluations, starts=args.starts, seed=args.seed,
                              info=info, progress=progress)
-    if bar:
-        bar[0].close()
+    progress.close()
     files = {}
     if out is not None:
+        from ..analysis.studies.design_study import frontier
+        from ..report.frontier_plot import FRONTIER_PDF, write_frontier_pdf
+
         with out.transaction() as tmp:
             tmp.mkdir(exist_ok=True)
             for c in study.candidates:
@@ -118,8 +117,10 @@ def run(args) -> int:
                 files[id(c)] = name
             summary = summary_dict(study, files)
             (tmp / "summary.json").write_text(_json(summary))
-            (tmp / "frontier.csv").write_text(_frontier_csv(study))
-            _frontier_pdf(tmp / "frontier.pdf", study, req)
+            rows = frontier(study)
+            (tmp / "frontier.csv").write_text(_frontier_csv(rows))
+            write_frontier_pdf(tmp / FRONTIER_PDF, rows, req.service.fatigue_safety_factor,
+                               req.envelope.along_wire_m * 1e3, req.name)
     if args.json:
         print_json(summary_dict(study, files))
     else:
@@ -133,20 +134,9 @@ def _json(obj) -> str:
     return json_text(obj) + "\n"
 
 
-def _frontier_csv(study) -> str:
-    from ..analysis.studies.design_study import frontier
-
-    rows = frontier(study)
+def _frontier_csv(rows: list[dict]) -> str:
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
     w.writeheader()
     w.writerows(rows)
     return buf.getvalue()
-
-
-def _frontier_pdf(path, study, req) -> None:
-    from ..analysis.studies.design_study import frontier
-    from ..report.frontier_plot import write_frontier_pdf
-
-    write_frontier_pdf(path, frontier(study), req.service.fatigue_safety_factor,
-                       req.envelope.along_wire_m * 1e3, req.name)

@@ -19,6 +19,7 @@ from ..design.rhombus.continuum_deck import CONTINUUM_MODELS, MESH_NAMES
 from ..errors import InputError
 from ._boundary import EXIT_FAILURE, EXIT_INPUT
 from ._common import (
+    ProgressCallback,
     add_corner_offsets,
     add_loads,
     add_width_model,
@@ -95,25 +96,6 @@ def _say_kept(keep: Path | None, new_folder: bool, t0: float) -> None:
           f"(open in CGX: cgx {deck.with_suffix('.frd')}, or ParaView), {JOB}.dat", file=sys.stderr)
 
 
-class _StepBar:
-    """``progress(done, total)`` of the ccx run onto a :class:`~vsu.report.progress.ProgressBar`."""
-
-    def __init__(self, quiet: bool):
-        self.quiet, self.bar, self.done = quiet, None, 0
-
-    def __call__(self, done: int, total: int) -> None:
-        from ..report.progress import ProgressBar
-
-        if self.bar is None:
-            self.bar = ProgressBar(total, desc="ccx", quiet=self.quiet, unit="step")
-        self.bar.update(max(0, done - self.done))
-        self.done = max(done, self.done)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-
 def run(args) -> int:
     from ..analysis.continuum.ccx import ccx_available, ccx_missing_message
     from ..analysis.continuum.validate import check_options, validate
@@ -128,7 +110,7 @@ def run(args) -> int:
     if ccx_available() is None:
         print(f"vsu validate: error: {ccx_missing_message()}", file=sys.stderr)
         return EXIT_INPUT
-    bar = _StepBar(args.quiet)
+    bar = ProgressCallback(args.quiet, "ccx", "step")
     new_folder, t0 = keep is not None and not keep.is_dir(), time.time()
     try:
         v = validate(design, args.continuum, args.mesh, loads, args.tolerance, args.elements_per_side,

@@ -6,23 +6,17 @@ fatigue figure is listed as not assessed, never drawn."""
 
 from __future__ import annotations
 
+from itertools import groupby
 from pathlib import Path
 
 from .names import axis_label
-from .plots.style import A4, LEGEND_RIGHT, pdf_style
+from .plots.style import A4, legend_right, pdf_style
 
 __all__ = ["FRONTIER_PDF", "frontier_figure", "write_frontier_pdf"]
 
 #: the file name in ``vsu design --out DIR``
 FRONTIER_PDF = "frontier.pdf"
 _MARKERS = "osD^vp<>h8"
-
-
-def _by_material(rows: list[dict]) -> dict[str, list[dict]]:
-    out: dict[str, list[dict]] = {}
-    for r in sorted(rows, key=lambda r: (r["material"], r["units_in_series"])):
-        out.setdefault(r["material"], []).append(r)
-    return out
 
 
 def _draw_material(axes, rs: list[dict], marker: str, colour) -> None:
@@ -46,9 +40,10 @@ def frontier_figure(rows: list[dict], required_fatigue: float, along_wire_mm: fl
     fig = Figure(figsize=(A4[1], A4[0]))  # landscape A4
     axes = fig.subplots(1, 2)
     fig.subplots_adjust(left=0.07, right=0.83, top=0.86, bottom=0.2, wspace=0.22)
-    groups = _by_material(rows)
-    assessed = {m: [r for r in rs if r["fatigue_safety_factor"] is not None] for m, rs in groups.items()}
-    for i, (_, rs) in enumerate(sorted(assessed.items())):
+    # rows come sorted by material and units in series (design_study.frontier)
+    assessed = {m: [r for r in rs if r["fatigue_safety_factor"] is not None]
+                for m, rs in groupby(rows, key=lambda r: r["material"])}
+    for i, rs in enumerate(assessed.values()):
         if rs:
             _draw_material(axes, rs, _MARKERS[i % len(_MARKERS)], f"C{i % 10}")
     for ax in axes:
@@ -64,7 +59,7 @@ def frontier_figure(rows: list[dict], required_fatigue: float, along_wire_mm: fl
     axes[0].annotate(f"required n_f = {required_fatigue:g}", (0.02, required_fatigue),
                      xycoords=("axes fraction", "data"), xytext=(0, 3), textcoords="offset points",
                      fontsize=7)
-    axes[1].legend(**LEGEND_RIGHT)
+    legend_right(axes[1])
     fig.suptitle(f"vsu design: the frontier of requirement {requirement!r} (best design found per material "
                  "and number of units)", fontsize=9.5)
     missing = sorted(m for m, rs in assessed.items() if not rs)
