@@ -245,15 +245,15 @@ def _singular_scan(bt, M, u, lu):
 
 
 @inline
-def _cholesky_outcome(bt, U, info):
-    """``(code, k, pivot, diagonal)`` of a Cholesky into ``U`` that returned ``info``: NOT_POSITIVE_DEFINITE
-    (``k`` = ``info``), SINGULAR by :func:`_singular_scan`, else CHOLESKY."""
+def _outcome(bt, M, info, lu, failed, factored):
+    """``(code, k, pivot, diagonal)`` of a factorisation into ``M`` that returned ``info``: ``failed`` (``k``
+    = ``info``, the equation whose pivot failed), SINGULAR by :func:`_singular_scan`, else ``factored``."""
     if info >= 0:
-        return NOT_POSITIVE_DEFINITE, info, 0.0, 0.0
-    k, pivot, diagonal = _singular_scan(bt, U, bt.shape[1] - 1, False)
+        return failed, info, 0.0, 0.0
+    k, pivot, diagonal = _singular_scan(bt, M, bt.shape[1] - 1, lu)
     if k >= 0:
         return SINGULAR, k, pivot, diagonal
-    return CHOLESKY, -1, 0.0, 0.0
+    return factored, -1, 0.0, 0.0
 
 
 @jit
@@ -262,7 +262,7 @@ def cholesky_factor_into(bt, U):
 
     Returns ``(code, k, pivot, diagonal)``: CHOLESKY, NOT_POSITIVE_DEFINITE (``k`` the equation whose pivot
     was not positive) or SINGULAR (``k``, its pivot and diagonal entry)."""
-    return _cholesky_outcome(bt, U, cholesky_into(bt, U))
+    return _outcome(bt, U, cholesky_into(bt, U), False, NOT_POSITIVE_DEFINITE, CHOLESKY)
 
 
 @jit
@@ -305,7 +305,7 @@ def cholesky_rows_into(bt, U):
 @jit
 def cholesky_rows_factor_into(bt, U):
     """:func:`cholesky_factor_into` by :func:`cholesky_rows_into` (wide bands)."""
-    return _cholesky_outcome(bt, U, cholesky_rows_into(bt, U))
+    return _outcome(bt, U, cholesky_rows_into(bt, U), False, NOT_POSITIVE_DEFINITE, CHOLESKY)
 
 
 @jit
@@ -318,13 +318,7 @@ def factor_into(bt, U, W, L, piv):
     code, k, pivot, diagonal = cholesky_factor_into(bt, U)
     if code != NOT_POSITIVE_DEFINITE:
         return code, k, pivot, diagonal
-    info = lu_into(bt, W, L, piv)
-    if info >= 0:
-        return ZERO_PIVOT, info, 0.0, 0.0
-    k, pivot, diagonal = _singular_scan(bt, W, bt.shape[1] - 1, True)
-    if k >= 0:
-        return SINGULAR, k, pivot, diagonal
-    return LU, -1, 0.0, 0.0
+    return _outcome(bt, W, lu_into(bt, W, L, piv), True, ZERO_PIVOT, LU)
 
 
 def factor_workspace(n, u):
