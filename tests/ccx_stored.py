@@ -4,8 +4,8 @@ pipeline, deck -> ccx -> .dat/.frd -> k and stresses, is run by the cheap tests 
 2D and 3D). ``python tests/ccx_stored.py`` re-runs ccx and rewrites tests/data/ccx_run_*.json.
 
 :func:`stored_runner` replaces :func:`vsu.analysis.continuum.validate.run_continuum` by one that returns the
-stored run for the deck asked for; a deck other than the stored one (model, mesh, loads, design) fails
-loudly, saying to re-run this script.
+stored run for the deck asked for; a deck other than the stored one (model, mesh, loads, design, or any
+line ccx reads: :func:`deck_body_sha256`) fails loudly, saying to re-run this script.
 """
 
 from __future__ import annotations
@@ -29,6 +29,22 @@ RUNS = {"3d_coarse": ("3d", "coarse", (100.0, 500.0, 900.0), False),
         "2d_coarse_stress": ("2d", "coarse", (100.0, 500.0, 900.0), True)}
 
 
+def deck_body_sha256(text: str) -> str:
+    """sha256 of what in a deck decides ccx's solution: without its comment lines (``**``: the design
+    file's path, vsu's metadata) and its .frd output requests (``*NODE FILE``, ``*EL FILE`` and their
+    variable lines: `vsu validate` asks for stresses there, the stored 3D run did not), so the same for the
+    same mesh, materials, boundary conditions, loads, steps and printed results."""
+    kept, skipping = [], False
+    for ln in text.splitlines():
+        if ln.startswith("**"):
+            continue
+        if ln.startswith("*"):
+            skipping = ln.upper().startswith(("*NODE FILE", "*EL FILE"))
+        if not skipping:
+            kept.append(ln)
+    return hashlib.sha256("\n".join(kept).encode()).hexdigest()
+
+
 def stored(name: str) -> dict:
     return json.loads((DATA / f"ccx_run_{name}.json").read_text())
 
@@ -42,6 +58,8 @@ def stored_runner(name: str):
         got = (deck.model, deck.mesh_name, [float(t) for t in deck.schedule.loads_N], deck.n_elements)
         want = (doc["model"], doc["mesh"], doc["loads_N"], doc["n_elements"])
         assert got == want, f"the stored ccx run {name} is of {want}, not {got}: python tests/ccx_stored.py"
+        assert deck_body_sha256(deck.text) == doc["deck_body_sha256"], \
+            f"the deck differs from the one of the stored ccx run {name}: python tests/ccx_stored.py"
         peaks = None
         if doc["peaks_Pa"] is not None:
             peaks = {c: tuple(np.array(x) for x in v) for c, v in doc["peaks_Pa"].items()}
@@ -87,6 +105,7 @@ def _write(name: str) -> None:
     doc = {"about": about, "model": model, "mesh": mesh, "element": deck.element,
            "n_elements": deck.n_elements,
            "deck_sha256": hashlib.sha256(deck.text.encode()).hexdigest(),
+           "deck_body_sha256": deck_body_sha256(deck.text),
            "ccx_seconds": round(run.seconds, 1), "design": design_to_dict(design), "loads_N": list(loads),
            "stiffness_N_per_m": run.stiffness_N_per_m.tolist(), "elongation_m": run.elongation_m.tolist(),
            "steps_N": run.steps_N.tolist(), "step_elongation_m": np.asarray(run.step_elongation_m).tolist(),
