@@ -5,13 +5,11 @@
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import gc
 import json
 import logging
 import os
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -27,6 +25,7 @@ from ..paths import project_root
 from . import tables
 from .arm_tables import ARM_FILES, arm_module_table, arm_tool_table
 from .filenames import characterisation_files, fatigue_file, safe_stem, width_file
+from .gcfreeze import gc_frozen
 from .serialise import summary_dict
 
 __all__ = [
@@ -222,22 +221,10 @@ def build_report(variants: Iterable[Design | str | os.PathLike] | str | os.PathL
     if measured is not None:
         check_measured(measured)
     date = report_date() if date is None else date
-    with _gc_frozen():
+    with gc_frozen():
         study = run_study(variants, reference, settings, progress, requirement=requirement)
         out = Path(out_dir) if out_dir is not None else default_report_dir()
         return _finish(study, out, date, measured, progress, output)
-
-
-@contextlib.contextmanager
-def _gc_frozen() -> Iterator[None]:
-    """The objects made so far (the imported modules' above all) left out of the garbage collector's scans
-    while the report is computed (its full collections cost half as much: some 0.05-0.1 s CPU), given back
-    afterwards."""
-    gc.freeze()
-    try:
-        yield
-    finally:
-        gc.unfreeze()
 
 
 def _finish(study: Study, out: Path, date: datetime, measured, progress: Progress | None,

@@ -23,6 +23,7 @@ from ...interrupts import DEFERRED_SIGNALS, deferred_signals
 from .. import page_text
 from ..decision import TITLE as DECISION_TITLE
 from ..decision import decision_page_lines
+from ..gcfreeze import gc_frozen
 from ..pdfmerge import merge_pdfs
 from .arm import arm_page
 from .comparison import comparison_page, geometry_page, table_page
@@ -198,7 +199,6 @@ def drawing_ahead(rep, date: datetime) -> Iterator[Ahead]:
     """Start drawing pages 1..SPLIT-1 of ``rep`` (a study: they need nothing else) in a forked process where
     :func:`_parallel` allows; pass what this yields to :func:`write_pdf`. On leaving (an error, an
     interrupt), a child still drawing is killed and reaped, and its working folder removed."""
-    import gc
     import tempfile
 
     import matplotlib.backends.backend_pdf  # noqa: F401 - imported once, before a fork
@@ -208,12 +208,8 @@ def drawing_ahead(rep, date: datetime) -> Iterator[Ahead]:
         ahead = Ahead(Path(tmp) / "first.pdf", styles)
         try:
             if _parallel():
-                gc.freeze()  # the child's figures make many short-lived objects: gc leaves the study's
-                try:
-                    with deferred_signals():  # the child's pid is never lost to an interrupt
-                        ahead.pid = _render_forked(ahead.path, rep, date, range(1, SPLIT), styles)
-                finally:
-                    gc.unfreeze()
+                with gc_frozen(), deferred_signals():  # the child's pid is never lost to an interrupt
+                    ahead.pid = _render_forked(ahead.path, rep, date, range(1, SPLIT), styles)
             yield ahead
         finally:
             if ahead.pid is not None:
@@ -241,30 +237,25 @@ def write_pdf(path: str | Path, rep, date: datetime, ahead: Ahead | None = None)
     -------
     Path
     """
-    import gc
     import tempfile
 
     if ahead is None:
         with drawing_ahead(rep, date) as ahead:
             return write_pdf(path, rep, date, ahead)
     path = Path(path)
-    # the figures make many short-lived objects: let the garbage collector leave the study's alone while
-    # they are drawn (10-20 % of the PDF's time), and give them back to it afterwards
-    gc.freeze()
-    try:
-        with tempfile.TemporaryDirectory(prefix=".vsu-pdf-", dir=path.parent) as tmp:
-            second = Path(tmp) / "second.pdf"
-            _render(second, rep, date, range(SPLIT, len(PAGE_TITLES) + 1), ahead.styles)
-            if ahead.pid is None:
-                _render(ahead.path, rep, date, range(1, SPLIT), ahead.styles)
-            else:
-                status = os.waitpid(ahead.pid, 0)[1]
-                ahead.pid = None
-                if status != 0:
-                    error = ahead.path.with_suffix(".error")
-                    detail = error.read_text(encoding="utf-8") if error.exists() else f"exit status {status}"
-                    raise RuntimeError(f"drawing pages 1..{SPLIT - 1} of the PDF failed:\n{detail}")
-            merge_pdfs([ahead.path, second], path)
-    finally:
-        gc.unfreeze()
+    # the garbage collector leaves the study's objects alone while the figures are drawn (10-20 % of the
+    # PDF's time)
+    with gc_frozen(), tempfile.TemporaryDirectory(prefix=".vsu-pdf-", dir=path.parent) as tmp:
+        second = Path(tmp) / "second.pdf"
+        _render(second, rep, date, range(SPLIT, len(PAGE_TITLES) + 1), ahead.styles)
+        if ahead.pid is None:
+            _render(ahead.path, rep, date, range(1, SPLIT), ahead.styles)
+        else:
+            status = os.waitpid(ahead.pid, 0)[1]
+            ahead.pid = None
+            if status != 0:
+                error = ahead.path.with_suffix(".error")
+                detail = error.read_text(encoding="utf-8") if error.exists() else f"exit status {status}"
+                raise RuntimeError(f"drawing pages 1..{SPLIT - 1} of the PDF failed:\n{detail}")
+        merge_pdfs([ahead.path, second], path)
     return path
