@@ -67,18 +67,22 @@ def _samples(s, verts: np.ndarray, n: int, seed: int = 0) -> np.ndarray:
     return np.vstack([verts, verts.mean(axis=0, keepdims=True), centre, w @ verts])
 
 
-def _sampled_values(s, lam: np.ndarray, kind: str, j: int) -> np.ndarray:
-    """The measure at every lambda of ``lam`` (k, r) at once."""
+def _sampled_stiffness(s, lam: np.ndarray) -> np.ndarray:
+    """K_s (k, dof, dof) at every lambda of ``lam`` (k, r) at once."""
     from .spatial import series_stiffness_of
 
     t = s.t_p + lam @ s.null.T
     dof = s.jac.shape[1]
-    ks = (series_stiffness_of(s.law.stiffness(t), s.k_w) @ s.jj + t @ s.dsym).reshape(-1, dof, dof)  # (M5)
+    return (series_stiffness_of(s.law.stiffness(t), s.k_w) @ s.jj + t @ s.dsym).reshape(-1, dof, dof)  # (M5)
+
+
+def _values(ks: np.ndarray, eig: np.ndarray | None, kind: str, j: int) -> np.ndarray:
+    """The measure ``kind``, ``j`` of every K_s of ``ks`` (``eig``: their eigenvalues, for "eig")."""
     if kind == "diagonal":
         return ks[:, j, j]
     if kind == "trace":
         return np.einsum("kii->k", ks)
-    return np.linalg.eigvalsh(ks)[:, j]
+    return eig[:, j]
 
 
 def extremes(s, measures, n_samples: int = 64) -> list[tuple[float, np.ndarray]]:
@@ -111,9 +115,11 @@ def extremes(s, measures, n_samples: int = 64) -> list[tuple[float, np.ndarray]]
     g = np.vstack([s.null, -s.null])
     h = np.concatenate([s.t_min - s.t_p, s.t_p - s.t_max])
     cons = [{"type": "ineq", "fun": lambda x: g @ x - h, "jac": lambda x: g}]
+    ks = _sampled_stiffness(s, lam)  # once for every measure, and their eigenvalues once if one needs them
+    eig = np.linalg.eigvalsh(ks) if any(m[0] not in ("diagonal", "trace") for m in measures) else None
     out = []
     for kind, j, sign in measures:
-        vals = sign * _sampled_values(s, lam, kind, j)
+        vals = sign * _values(ks, eig, kind, j)
         i = int(np.argmin(vals))
         best_val, best = float(vals[i]), lam[i]
         if s.null.shape[1] > 0:
