@@ -101,7 +101,6 @@ def arm_eigen_page(fig, title: str, rows, varied: list[str]) -> None:
         ax.set_xlabel(f"{varied[0][:-4]} [deg] (blank: not reachable or singular)")
         ax.set_ylabel(f"{what}\neigenvalues [kN/m] (log)")
         ax.grid(True, lw=0.3, color="0.85")
-        handles, _ = ax.get_legend_handles_labels()
         legend_right(ax, title="solid, dashed, dotted:\neigenvalue 1, 2, 3")
     ax1.set_title(title, fontsize=8)
 
