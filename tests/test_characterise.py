@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 import pytest
-from cli_helpers import completed
+from cli_helpers import completed as _run
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
@@ -183,11 +183,6 @@ def test_colliding_sides_are_reported():
                                             taper_length_fraction=0.0, corner_offsets="none")
     with pytest.raises(AnalysisError, match="collide"):
         characterise(d, [100.0, 5000.0, 20000.0], 32, solid=False)
-
-
-def _run(*args):
-    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
-    return completed(*args)
 
 
 def test_cli_json_contract(tmp_path):

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_helpers import completed
+from cli_helpers import completed as _run
 
 import vsu
 from vsu.analysis.flexure.characterise import characterise
@@ -37,11 +37,6 @@ ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = ROOT / "data" / "sensitivity"
 MPA = 1e6
 N = 16  # elements per side: enough for the stresses' comparisons below
-
-
-def _run(*args):
-    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
-    return completed(*args)
 
 
 # --------------------------------------------------------------------------------- mean-stress criteria

@@ -5,7 +5,7 @@ import json
 import math
 
 import pytest
-from cli_helpers import completed
+from cli_helpers import completed as _run
 
 from tests.design_helpers import example
 from vsu.analysis.flexure.characterise import characterise
@@ -88,11 +88,6 @@ def test_offsets_stiffen_the_beam_by_the_measured_amount():
     gain = on.stiffness_N_per_m / off.stiffness_N_per_m - 1
     assert 0.008 < gain[0] < 0.016 and 0.001 < gain[-1] < 0.006, gain
     assert on.corner_offsets.rule == "root" and off.corner_offsets.rule == "none"
-
-
-def _run(*args):
-    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
-    return completed(*args)
 
 
 def test_cli_switch_and_outputs_name_the_model(tmp_path):

@@ -14,7 +14,7 @@ import re
 import numpy as np
 import pandas as pd
 import pytest
-from cli_helpers import completed
+from cli_helpers import completed as run
 
 import vsu
 import vsu.joint
@@ -33,11 +33,6 @@ from vsu.report.text import characterisation_text, swtd_text, table1_text
 N = 8
 TI = "data/sensitivity/ti6al4v.toml"
 AL = "data/sensitivity/al7075_t6.toml"
-
-
-def run(*args):
-    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
-    return completed(*args)
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_helpers import completed
+from cli_helpers import completed as _run
 from scipy.integrate import quad
 
 from vsu.analysis.flexure.characterise import characterise
@@ -126,11 +126,6 @@ def test_design_key_round_trip():
     assert design_from_dict(tomllib.loads(text)).width_model == "none"
     with pytest.raises(InputError, match="width_model"):
         design_from_dict({**tomllib.loads(text), "width_model": "3d"})
-
-
-def _run(*args):
-    """The command line in-process (tests/cli_helpers.completed): its statuses, messages and files."""
-    return completed(*args)
 
 
 def test_cli_width_model(tmp_path):
