@@ -2,7 +2,12 @@
 issue (the reference before issue 12, uniform_sides, half_angle_33deg) is within 0.15 % in k of the stored
 3D free-edge CalculiX runs at 100..900 N (tests/data/part_3d_issue18.json, with provenance: k_3D from the
 3D / 2D ratio and the 2D continuum against the converged beam) and within 0.01 % of its own mesh-converged
-k (Richardson from 128/256 elements per side, the width model on 256); the table: docs/discretisation.md."""
+k (Richardson from 128/256 elements per side, the width model on 256); the table: docs/discretisation.md.
+
+What the first check can catch: no absolute 3D or 2D k is stored, only ccx's ratios (3D / 2D, and the
+prototype's beam / 2D), so k_3D is rebuilt from today's plane-strain beam and that beam cancels out of the
+comparison: it checks the width model's correction (part / plane strain) against ccx's 3D / 2D ratio, not
+the plane-strain beam itself (which test_continuum and test_fem_vs_ccx check against live and stored ccx)."""
 
 from __future__ import annotations
 
