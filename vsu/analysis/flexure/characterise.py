@@ -51,6 +51,7 @@ from .width import (
     WIDTH_MODELS,
     WidthCorrection,
     geometric_validity,
+    out_of_range_band,
     out_of_range_warning,
     width_ratios_on_levels,
     within_validity,
@@ -416,7 +417,8 @@ def _result(design, model, loads, grids, path, ext, wc, width_warning, solid, re
         stored_energy_J=path.energy, solver=path.solver, mesh=mesh, volume_m3=vol, mass_kg=mass,
         envelope_m=env, extrapolation=ext, required_safety_factor=required,
         stress_measure=stress_measure(design.section_modulus_used), max_normal_stress_Pa=path.s_req,
-        width_model="none" if wc is None else wc.model, width=wc, width_warning=width_warning)
+        width_model="none" if wc is None else wc.model, width=wc, width_warning=width_warning,
+        width_band=None if width_warning is None else out_of_range_band(design))
 
 
 def law_of_design(design: Design, elements_per_side: int | None = None) -> QuadraticLaw:

@@ -107,6 +107,8 @@ class CharacterisationResult:
     width: WidthCorrection | None = None
     #: why the plane-strain beam is reported for a design the width model was asked for, or None
     width_warning: str | None = None
+    #: with ``width_warning``, the band (in words) the part's k may lie in around the plane-strain beam
+    width_band: str | None = None
 
     def __repr__(self) -> str:
         return compact_repr(self, ("design", "model", "elements_per_side", "force_N", "stiffness_N_per_m",
@@ -250,9 +252,8 @@ class CharacterisationResult:
     def model_name(self) -> str:
         """The model k and delta come from: ``"plate-strip"``, ``"none"``, or ``"none (outside the plate-strip
         range: ...)"`` when the width model was asked for and the design lies outside its range."""
-        if self.width_model == "none" and self.width_warning:
-            _, sep, band = self.width_warning.partition("the part's k may lie ")
-            return f"none (outside the plate-strip range{': ' + sep + band if sep else ''})"
+        if self.width_model == "none" and self.width_band:
+            return f"none (outside the plate-strip range: {self.width_band})"
         return self.width_model
 
     @property

@@ -28,7 +28,7 @@ from .strip import PlateStrip
 from .strip_kernels import FP_BEAM_FAILED, FP_NO_FIXED_POINT, FP_STRIP_SINGULAR, BeamLoads, fixed_point
 
 __all__ = ["ashwell_phi", "ashwell_lambda", "searle_beta", "PlateStrip", "geometric_validity",
-           "out_of_range_warning", "width_ratios", "within_validity", "VALIDITY_TEXT",
+           "out_of_range_warning", "out_of_range_band", "width_ratios", "within_validity", "VALIDITY_TEXT",
            "WidthCorrection", "width_correction", "WIDTH_MODELS", "VALIDITY", "DEFAULT_TOLERANCE",
            "width_ratios_on_levels", "ZERO_LOAD_FRACTION"]
 
@@ -234,13 +234,19 @@ def geometric_validity(design) -> tuple[float, float, bool]:
 def out_of_range_warning(design, label: str, beta=None) -> str:
     """Why ``design`` gets the plane-strain beam, and the band its part's k may lie in around it."""
     b_l, b_h, _ = geometric_validity(design)
-    nu = design.material.poisson_ratio
     what = f"b/L {b_l:.3g}, b/h {b_h:.3g}"
     if beta is not None:
         what += f", Searle beta up to {np.max(beta):.3g}"
     return (f"{label}: outside the width model's validated range ({what}; {VALIDITY_TEXT}): the "
-            f"plane-strain beam is reported; the part's k may lie from {-100 * nu * nu:.1f} % (a narrow "
-            f"strip, E instead of E / (1 - nu^2)) to +1 % (wide strips, measured) of it")
+            f"plane-strain beam is reported; {out_of_range_band(design)}")
+
+
+def out_of_range_band(design) -> str:
+    """The band, in words, the part's k may lie in around the plane-strain beam outside the width model's
+    range (the end of :func:`out_of_range_warning`)."""
+    nu = design.material.poisson_ratio
+    return (f"the part's k may lie from {-100 * nu * nu:.1f} % (a narrow strip, E instead of E / (1 - nu^2)) "
+            f"to +1 % (wide strips, measured) of it")
 
 
 def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE, linear_below: float = 0.0):
