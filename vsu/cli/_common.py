@@ -16,7 +16,7 @@ __all__ = ["PAPER_LOADS_TEXT", "elements_per_side", "positive_int", "parse_loads
            "print_json", "add_executor_options", "executor_of", "EXECUTOR_FLAGS", "add_min_safety_factor",
            "add_loads", "print_warnings", "parse_quantity", "add_fatigue_options", "parse_tension_cycle",
            "FATIGUE_FLAGS", "design_of", "add_corner_offsets", "add_width_model", "progress_lines",
-           "ProgressCallback"]
+           "ProgressCallback", "parse_range"]
 
 #: API fields of the fatigue options -> the options
 FATIGUE_FLAGS = {"tension_cycle": "--tension-cycle", "tension_cycle_N": "--tension-cycle",
@@ -186,6 +186,20 @@ def parse_numbers(text, flag: str, unit: str, count: int | None = None) -> list[
     if count is not None and len(values) != count:
         raise InputError(flag, text, f"{count} comma-separated numbers", unit=unit)
     return values
+
+
+def parse_range(text, flag: str, unit: str, allowed: str, most: int, lead: int = 0, count: int | None = None):
+    """``text`` written A:B:STEP after ``lead`` leading numbers (``I:A:B:STEP``): the leading numbers and the
+    values A, A + STEP, ... to B, at most ``most`` steps. Any other input is bad input naming ``flag``: what
+    :func:`parse_numbers` refuses (with ``count``, a wrong number of values too), else ``allowed``."""
+    import numpy as np
+
+    parts = parse_numbers(str(text).replace(":", ","), flag, unit, count)
+    if len(parts) != lead + 3 or parts[-1] <= 0 or parts[-2] < parts[-3] \
+            or (parts[-2] - parts[-3]) / parts[-1] > most:
+        raise InputError(flag, text, allowed, unit=unit)
+    *head, a, b, step = parts
+    return head, np.arange(a, b + 0.5 * step, step)
 
 
 def add_subcommand(sub, name: str, *, help: str, description: str, examples) -> argparse.ArgumentParser:

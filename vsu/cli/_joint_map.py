@@ -8,7 +8,7 @@ import sys
 
 from ..errors import InputError
 from . import EXIT_FAILURE, EXIT_OK
-from ._common import add_json, add_subcommand, parse_numbers, print_json
+from ._common import add_json, add_subcommand, parse_numbers, parse_range, print_json
 from ._joint_input import restated
 
 __all__ = ["register_map"]
@@ -39,16 +39,11 @@ def register_map(sub) -> None:
 
 
 def _inputs(args):
-    import numpy as np
-
     from ..analysis.joint import load_module
 
     module = load_module(args.module, field="MODULE.toml")
-    parts = parse_numbers(args.angles_deg.replace(":", ","), "--angles-deg", "deg", 3)
-    if parts[2] <= 0 or parts[1] < parts[0] or (parts[1] - parts[0]) / parts[2] > 1000:
-        raise InputError("--angles-deg", args.angles_deg, "A:B:STEP with A <= B, STEP > 0, at most 1000 "
-                         "poses", unit="deg")
-    angles = np.arange(parts[0], parts[1] + 0.5 * parts[2], parts[2])
+    _, angles = parse_range(args.angles_deg, "--angles-deg", "deg", "A:B:STEP with A <= B, STEP > 0, at most "
+                            "1000 poses", 1000, count=3)
     tau = ([0.0] * module.dof if args.torque is None
            else parse_numbers(args.torque, "--torque", "N m", module.dof))
     limits = None if args.tension_limits is None else parse_numbers(args.tension_limits, "--tension-limits",

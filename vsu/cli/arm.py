@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import InputError
 from . import EXIT_OK
-from ._common import add_json, add_subcommand, parse_numbers, print_json
+from ._common import add_json, add_subcommand, parse_numbers, parse_range, print_json
 
 __all__ = ["register"]
 
@@ -151,12 +151,11 @@ def _swtd(args) -> int:
 
 
 def _vary(text: str, dof: int) -> tuple[int, np.ndarray]:
-    parts = parse_numbers(str(text).replace(":", ","), "--vary", "deg")
-    if len(parts) != 4 or parts[0] != int(parts[0]) or not 1 <= parts[0] <= dof or parts[3] <= 0 \
-            or parts[2] < parts[1] or (parts[2] - parts[1]) / parts[3] > 200:
-        raise InputError("--vary", text, f"I:A:B:STEP with I in 1..{dof}, A <= B, STEP > 0, at most 200 "
-                         "poses", unit="deg")
-    return int(parts[0]) - 1, np.arange(parts[1], parts[2] + 0.5 * parts[3], parts[3])
+    allowed = f"I:A:B:STEP with I in 1..{dof}, A <= B, STEP > 0, at most 200 poses"
+    (i,), values = parse_range(text, "--vary", "deg", allowed, 200, lead=1)
+    if i != int(i) or not 1 <= i <= dof:
+        raise InputError("--vary", text, allowed, unit="deg")
+    return int(i) - 1, values
 
 
 def _map_row(arm, q, w, mode, row) -> tuple[dict, np.ndarray]:
