@@ -22,7 +22,9 @@ from vsu.report import sweep_table
 from vsu.report.sweep import SWEEP_FILES, sweep_report
 from vsu.report.sweep_table import JOURNAL, SweepTable, read_rows
 
-SPEC = {"sample": "lhs", "count": 6, "seed": 2, "elements_per_side": 8,
+#: these tests are about the sweep's machinery, not the discretisation: a small mesh and the plane-strain
+#: beam pinned, for CI's time (the default accuracy: test_the_default_is_characterises_default_accuracy)
+SPEC = {"sample": "lhs", "count": 6, "seed": 2, "elements_per_side": 8, "width_model": "none",
         "parameters": {"thickness_mm": [0.33, 0.42], "half_angle_deg": [24.0, 31.0]}}
 
 
@@ -46,7 +48,10 @@ def test_samples_are_seeded_and_within_bounds(spec):
 
 @pytest.mark.parametrize("bad, field", [({"parameters": {"thickness_mm": [0.5]}}, "parameters.thickness_mm"),
                                         ({"parameters": {"thickness_cubits": [1, 2]}}, "parameter"),
-                                        ({"sample": "random"}, "sample"), ({"counts": 3}, "counts")])
+                                        ({"sample": "random"}, "sample"), ({"counts": 3}, "counts"),
+                                        ({"width_model": "plate"}, "width_model"),
+                                        ({"extrapolate": "yes"}, "extrapolate"),
+                                        ({"elements_per_side": 7, "extrapolate": True}, "elements_per_side")])
 def test_bad_specs_name_the_key(bad, field):
     with pytest.raises(InputError) as info:
         sweep_spec_from_dict({**SPEC, **bad})
@@ -59,10 +64,39 @@ def test_sweep_equals_one_by_one_characterisations(spec):
     law = paper_law()
     for p in run.points:
         d = apply_parameters(spec.base, spec.keys, p.values)
-        r = characterise(d, spec.loads_N, spec.elements_per_side)
+        r = characterise(d, spec.loads_N, spec.elements_per_side, width_model="none")
         assert p.status == "ok"
         assert p.metrics == variant_metrics(r, law)
         assert p.stiffness_N_per_m == tuple(r.stiffness_N_per_m)
+        assert (p.width_model, p.discretisation) == ("none", r.discretisation)
+        assert "one mesh" in p.discretisation and np.isnan(p.stiffness_error_estimate_N_per_m).all()
+
+
+def test_the_default_is_characterises_default_accuracy(tmp_path):
+    """No mesh in the spec: each design as ``characterise`` with no mesh gives it (the part model,
+    Richardson-extrapolated from 32/64 with an error estimate per load), and every output names it."""
+    spec = sweep_spec_from_dict({"sample": "sobol", "count": 2, "loads_N": [100, 500, 900],
+                                 "parameters": {"thickness_mm": [0.33, 0.42]}})
+    assert spec.settings()["extrapolate"] and spec.settings()["width_model"] == "plate-strip"
+    with open_executor(1) as info:
+        rep = sweep_report(spec, tmp_path / "o", info, pdf=False)
+    for p in rep.run.points:
+        r = characterise(apply_parameters(spec.base, spec.keys, p.values), spec.loads_N)
+        assert p.stiffness_N_per_m == tuple(r.stiffness_N_per_m) and r.extrapolation is not None
+        assert (p.width_model, p.discretisation) == ("plate-strip", r.discretisation)
+        assert p.stiffness_error_estimate_N_per_m == tuple(r.stiffness_error_estimate_N_per_m)
+    _, rows = read_rows(tmp_path / "o" / "sweep.csv")
+    errors = []
+    for r in rows:
+        assert r["width_model"] == "plate-strip"
+        assert "Richardson-extrapolated from 32/64" in r["discretisation"]
+        errors.append(float(r["max_stiffness_error_estimate_percent"]))
+        assert 0 < errors[-1] < 0.01  # the issue's 0.01 % of mesh-converged
+        assert float(r["stiffness_error_estimate_at_900N_N_per_m"]) > 0
+    model = json.loads((tmp_path / "o" / "sweep_summary.json").read_text())["model"]
+    assert model["width_models"] == {"plate-strip": 2}
+    assert model["max_stiffness_error_estimate_percent"] == max(errors)
+    assert "Richardson-extrapolated" in rep.model_line and "plate-strip" in rep.model_line
 
 
 def _csv(tmp_path, name, spec, **kw):
@@ -214,13 +248,19 @@ def test_pareto_front():
 
 def test_cli(tmp_path):
     spec = tmp_path / "spec.toml"
-    spec.write_text('sample = "sobol"\ncount = 4\nelements_per_side = 8\n[parameters]\n'
-                    "thickness_mm = [0.33, 0.42]\n")
+    spec.write_text('sample = "sobol"\ncount = 4\nelements_per_side = 8\nwidth_model = "none"\n[parameters]\n'
+                    "thickness_mm = [0.33, 0.42]\n")  # about the CLI: a small mesh, the plane-strain beam
     out = completed("sweep", spec, "--out", tmp_path / "o", "--workers", "1", "--json")  # in-process
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert d["counts"]["ok"] == 4 and d["evaluated"] == 4
+    assert d["model"]["width_models"] == {"none": 4} and "8 elements per side, one mesh" in d["model"][
+        "discretisation"][0]
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["pareto.csv", "sweep.csv", "sweep.pdf",
                                                                    "sweep_summary.json"]
     bad = completed("sweep", tmp_path / "missing.toml")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1
+    spec.write_text('width_model = "plate"\n[parameters]\nthickness_mm = [0.33, 0.42]\n')
+    bad = completed("sweep", spec, "--out", tmp_path / "bad", "--workers", "1")
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "width_model" in bad.stderr
+    assert not (tmp_path / "bad").exists()

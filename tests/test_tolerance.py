@@ -13,6 +13,7 @@ from vsu.analysis.studies.executor import open_executor
 from vsu.analysis.studies.tolerance import Tolerance, monte_carlo, sample_inputs, tolerance_study
 from vsu.design import load_design
 from vsu.errors import InputError
+from vsu.report.tolerance import model_of, summary_frame, tolerance_lines
 
 B = np.array([2.0, -5.0])
 
@@ -68,13 +69,36 @@ def test_thickness_moves_k_at_900N_by_about_1_6_percent():
     assert serial.spreads["table1_1-a_t1_N"].std > 0
 
 
+def test_the_default_is_characterises_default_accuracy():
+    """No mesh given: every sample as ``characterise`` with no mesh gives it (the part model,
+    Richardson-extrapolated from 32/64), its model and error estimate per load kept and summarised."""
+    d = load_design("reference")
+    res = tolerance_study(d, [Tolerance("thickness_mm", 0.004)], samples=2, loads_N=[100, 500, 900],
+                          joint=False)
+    r = characterise(d, [100, 500, 900], solid=False)
+    assert res.nominal_outputs["k_at_900N_N_per_m"] == r.stiffness_N_per_m[-1]
+    assert res.nominal_details["discretisation"] == r.discretisation and r.extrapolation is not None
+    assert res.details["width_model"] == ["plate-strip"] * 2
+    assert res.nominal_details["stiffness_error_estimate_at_900N_N_per_m"] == \
+        r.stiffness_error_estimate_N_per_m[-1] > 0
+    model = model_of(res)
+    assert model["width_model"] == "plate-strip" and 0 < model["max_stiffness_error_estimate_percent"] < 0.01
+    assert "Richardson-extrapolated from 32/64" in tolerance_lines(res)[1]
+    row = summary_frame(res).set_index("quantity").loc["k_at_900N_N_per_m"]
+    assert row["nominal_error_estimate"] == r.stiffness_error_estimate_N_per_m[-1]
+    assert row["max_error_estimate"] > 0 and row["width_model"] == "plate-strip"
+
+
 def test_cli(tmp_path):
     out = completed("tolerance", "reference", "--sigma", "thickness_mm=0.004", "--sigma", "width_mm=0.05",
                     "--distribution", "width_mm=uniform", "--samples", "6", "--elements-per-side", "8",
+                    "--width-model", "none",  # about the CLI: a small mesh, the plane-strain beam
                     "--workers", "1", "--json", "--out", tmp_path)  # in-process (tests/cli_helpers.py)
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert d["samples"] == 6 and d["quantities"]["range"]["n"] == 6
+    assert d["model"]["width_model"] == "none"
+    assert d["model"]["discretisation"].startswith("8 elements per side")
     names = ["tolerance.pdf", "tolerance_samples.csv", "tolerance_sensitivity.csv", "tolerance_summary.csv"]
     assert sorted(p.name for p in tmp_path.iterdir()) == names
     summary = (tmp_path / "tolerance_summary.csv").read_text().splitlines()
@@ -87,3 +111,7 @@ def test_cli(tmp_path):
     assert any(",thickness_mm,mm,0.004," in line for line in sens[1:])
     bad = completed("tolerance", "reference", "--sigma", "thickness_mm")
     assert bad.returncode == 2 and "--sigma" in bad.stderr
+    bad = completed("tolerance", "reference", "--sigma", "thickness_mm=0.004", "--elements-per-side", "7",
+                    "--extrapolate", "--workers", "1", "--out", tmp_path / "bad")
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "--elements-per-side" in bad.stderr
+    assert not (tmp_path / "bad").exists()

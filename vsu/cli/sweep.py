@@ -44,7 +44,7 @@ def run(args) -> int:
         rep = sweep_report(spec, out, info, quiet=args.quiet, pdf=not args.no_pdf)
     if args.json:
         print_json({"out_dir": str(out.resolve()), "counts": rep.counts, "pareto": list(rep.front),
-                    "evaluated": len(rep.run.points), "skipped": rep.run.skipped,
+                    "model": rep.model, "evaluated": len(rep.run.points), "skipped": rep.run.skipped,
                     "seconds": rep.run.seconds, "executor": rep.run.executor,
                     "written": [str(p.resolve()) for p in rep.files]})
     elif not args.quiet:

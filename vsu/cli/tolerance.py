@@ -3,12 +3,15 @@ analysis: :mod:`vsu.analysis.studies.tolerance`, the files: :mod:`vsu.report.tol
 
 from __future__ import annotations
 
+import argparse
+
 from ..errors import InputError
 from ._common import (
     EXECUTOR_FLAGS,
     PAPER_LOADS_TEXT,
     add_corner_offsets,
     add_executor_options,
+    add_width_model,
     design_of,
     elements_per_side,
     executor_of,
@@ -19,7 +22,7 @@ from ._common import (
 __all__ = ["register", "parse_sigmas"]
 
 FLAGS = {"out_dir": "--out", "samples": "--samples", "loads_N": "--loads", "parameter": "--sigma",
-         **EXECUTOR_FLAGS}
+         "elements_per_side": "--elements-per-side", **EXECUTOR_FLAGS}
 
 
 def register(sub) -> None:
@@ -40,9 +43,16 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the Latin hypercube (default 0)")
     p.add_argument("--loads", default=PAPER_LOADS_TEXT, metavar="START:STOP:STEP|T1,...",
                    help=f"loads [N] (default {PAPER_LOADS_TEXT})")
-    p.add_argument("--elements-per-side", type=elements_per_side, default=None, metavar="N")
-    p.add_argument("--extrapolate", action="store_true", help="Richardson-extrapolated characterisations")
+    p.add_argument("--elements-per-side", type=elements_per_side, default=None, metavar="N",
+                   help="beam elements per side of every sample (default: vsu characterise's default, 64 "
+                   "Richardson-extrapolated from 32/64 with an error estimate per load; a given N is solved "
+                   "as given unless --extrapolate)")
+    p.add_argument("--extrapolate", action=argparse.BooleanOptionalAction, default=None,
+                   help="Richardson extrapolation of every sample (default: on at the default mesh, off with "
+                   "--elements-per-side; --no-extrapolate: one plain mesh, no estimate)")
     add_corner_offsets(p)
+    add_width_model(p, "the samples' k and delta with the free edges' width effect (plate-strip) or of the "
+                    "plane-strain beam (none)")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write tolerance_samples.csv, tolerance_summary.csv, tolerance_sensitivity.csv and "
                    "tolerance.pdf here")

@@ -41,7 +41,7 @@ from .study_plots import write_sweep_pdf
 from .sweep_table import JOURNAL, SWEEP_CSV, SweepTable, objective_columns
 from .writer import report_date
 
-__all__ = ["SWEEP_FILES", "SweepReport", "sweep_report", "sweep_summary"]
+__all__ = ["SWEEP_FILES", "SweepReport", "sweep_report", "sweep_summary", "model_summary"]
 
 SWEEP_FILES = (SWEEP_CSV, "pareto.csv", "sweep_summary.json", "sweep.pdf")
 
@@ -67,12 +67,20 @@ class SweepReport:
     front : tuple of int
         Sweep indices of the designs on the Pareto front.
     files : tuple of Path
+    model : dict
+        The designs' model, all runs together (:func:`model_summary`).
     """
 
     run: SweepRun
     counts: dict
     front: tuple[int, ...]
     files: tuple[Path, ...]
+    model: dict
+
+    @property
+    def model_line(self) -> str:
+        """The designs' model in words: width model, discretisation, largest error estimate."""
+        return _model_line(self.run.spec, self.model)
 
 
 def _float(text: str) -> float:
@@ -82,8 +90,35 @@ def _float(text: str) -> float:
         return np.nan
 
 
+def model_summary(rows: list[dict]) -> dict:
+    """The model of the characterised designs: the designs per width model (``plate-strip``, ``none``, ``none
+    (outside the plate-strip range: ...)``), the discretisations used and the largest error estimate of k_v
+    over every design and load [%] (NaN on one plain mesh)."""
+    done = [r for r in rows if r.get("width_model")]
+    models: dict[str, int] = {}
+    for r in done:
+        models[r["width_model"]] = models.get(r["width_model"], 0) + 1
+    err = [_float(r["max_stiffness_error_estimate_percent"]) for r in done]
+    err = [e for e in err if np.isfinite(e)]
+    return {"width_models": models, "discretisation": sorted({r["discretisation"] for r in done}),
+            "max_stiffness_error_estimate_percent": max(err) if err else float("nan")}
+
+
+def _model_line(spec: SweepSpec, model: dict) -> str:
+    """The model in words: the width model, the discretisation and the largest error estimate."""
+    wm = ", ".join(f"{k} ({n})" for k, n in model["width_models"].items()) or spec.model_name
+    mesh = (f"{spec.elements_per_side} elements per side" if spec.elements_per_side is not None
+            else "the default mesh")
+    disc = "; ".join(model["discretisation"]) or (
+        mesh + (", Richardson-extrapolated" if spec.extrapolated else ", one mesh"))
+    err = model["max_stiffness_error_estimate_percent"]
+    est = f"; largest error estimate of k_v {err:.2g} %" if np.isfinite(err) else ""
+    return f"width model {wm}; {disc}{est}"
+
+
 def sweep_summary(spec: SweepSpec, run: SweepRun, counts: dict, front_idx, rows: list[dict]) -> dict:
-    """sweep_summary.json: the spec, the counts, the front (index, key, parameters, objectives)."""
+    """sweep_summary.json: the spec, the counts, the model of the designs (:func:`model_summary`), the front
+    (index, key, parameters, objectives)."""
     cols = objective_columns()
     return {
         "spec": {"name": spec.name, "source": display_path(spec.source), "base": to_dict(spec.base),
@@ -91,6 +126,7 @@ def sweep_summary(spec: SweepSpec, run: SweepRun, counts: dict, front_idx, rows:
                  "parameters": {p.key: [p.lower, p.upper] for p in spec.parameters}, **spec.settings()},
         "statuses": STATUSES,
         "counts": counts,
+        "model": model_summary(rows),
         "objectives": {c: ("max" if big else "min")
                        for c, big in zip(cols, OBJECTIVES.values(), strict=True)},
         "pareto": [{"index": i, "key": rows[i]["key"],
@@ -99,12 +135,12 @@ def sweep_summary(spec: SweepSpec, run: SweepRun, counts: dict, front_idx, rows:
     }
 
 
-def _run_lines(spec: SweepSpec, run: SweepRun, counts: dict, n_front: int) -> list[str]:
+def _run_lines(spec: SweepSpec, run: SweepRun, counts: dict, n_front: int, model: dict) -> list[str]:
     lines = [f"spec {spec.name} ({display_path(spec.source) or 'given'}): {spec.size} designs, {spec.sample} "
              f"sample" + (f" (seed {spec.seed})" if spec.sample != "grid" else f" {list(spec.levels)}"),
-             f"base design {spec.base.name}; {spec.elements_per_side} elements per side, {spec.model} model"
-             + (", Richardson-extrapolated" if spec.extrapolate else "")
-             + f"; loads {min(spec.loads_N):g}..{max(spec.loads_N):g} N",
+             f"base design {spec.base.name}; {spec.model} model; loads {min(spec.loads_N):g}.."
+             f"{max(spec.loads_N):g} N",
+             _model_line(spec, model),
              "parameters: " + ", ".join(f"{p.key} in [{p.lower:g}, {p.upper:g}]" for p in spec.parameters),
              "status: " + ", ".join(f"{k} {v}" for k, v in counts.items() if v),
              "Pareto front (range max, linearity deviation min, safety factor max, mass min): "
@@ -159,5 +195,5 @@ def sweep_report(spec: SweepSpec, out_dir: str | os.PathLike, info: ExecutorInfo
             if pdf:
                 numeric = {c: np.array([_float(r[c]) for r in rows]) for c in (*cols, *spec.keys)}
                 write_sweep_pdf(tmp / "sweep.pdf", numeric, cols, list(spec.keys), ok, on_front,
-                                _run_lines(spec, run, counts, len(front_idx)), date)
-    return SweepReport(run, counts, front_idx, tuple(out / n for n in output.names))
+                                _run_lines(spec, run, counts, len(front_idx), summary["model"]), date)
+    return SweepReport(run, counts, front_idx, tuple(out / n for n in output.names), summary["model"])

@@ -5,8 +5,10 @@ sweep order, so the same spec gives the same bytes however it was run) is writte
 files as one folder transaction (:mod:`vsu.report.sweep`), which also removes the journal.
 
 Columns: ``index``, ``key``, ``status``, ``reason``, the swept parameters (their keys, in their units), k_v at
-each load (``k_at_<t>N_N_per_m``) and the comparison's metric columns
-(:func:`vsu.report.serialise.metrics_row`). Floats in :data:`vsu.report.tables.FLOAT_FORMAT`.
+each load (``k_at_<t>N_N_per_m``), the comparison's metric columns
+(:func:`vsu.report.serialise.metrics_row`) and the model the numbers come from (:func:`model_columns`:
+width_model, discretisation, the error estimate of k_v at each load and its largest in per cent). Floats in
+:data:`vsu.report.tables.FLOAT_FORMAT`.
 
 On resume the rows of both files count as done; a partial last line of the journal (a run killed while
 writing) is cut off; a row whose key is not one of the spec's designs (the folder belongs to another
@@ -28,7 +30,8 @@ from ..errors import InputError, OutputError
 from .serialise import metrics_columns, metrics_row
 from .tables import FLOAT_FORMAT
 
-__all__ = ["sweep_columns", "sweep_row", "format_row", "SweepTable", "objective_columns", "read_rows",
+__all__ = ["sweep_columns", "model_columns",
+           "sweep_row", "format_row", "SweepTable", "objective_columns", "read_rows",
            "SWEEP_CSV", "JOURNAL"]
 
 #: the finished sweep's table, and the journal of the rows done while it runs
@@ -48,9 +51,20 @@ def _load_columns(spec: SweepSpec) -> list[str]:
     return [f"k_at_{t:g}N_N_per_m" for t in spec.loads_N]
 
 
+def model_columns(spec: SweepSpec) -> list[str]:
+    """The columns naming each design's model: width_model, discretisation, the discretisation error
+    estimate of k_v at each load (``stiffness_error_estimate_at_<t>N_N_per_m``, empty on one plain mesh) and
+    the largest over the loads as a per cent of k_v (``max_stiffness_error_estimate_percent``, as in
+    comparison.csv)."""
+    return ["width_model", "discretisation",
+            *(f"stiffness_error_estimate_at_{t:g}N_N_per_m" for t in spec.loads_N),
+            "max_stiffness_error_estimate_percent"]
+
+
 def sweep_columns(spec: SweepSpec) -> list[str]:
     """The header of sweep.csv for ``spec``."""
-    return ["index", "key", "status", "reason", *spec.keys, *_load_columns(spec), *metrics_columns()]
+    return ["index", "key", "status", "reason", *spec.keys, *_load_columns(spec), *metrics_columns(),
+            *model_columns(spec)]
 
 
 def sweep_row(spec: SweepSpec, point: SweepPoint) -> dict:
@@ -60,6 +74,11 @@ def sweep_row(spec: SweepSpec, point: SweepPoint) -> dict:
     if point.metrics is not None:
         row.update(zip(_load_columns(spec), point.stiffness_N_per_m, strict=True))
         row.update(metrics_row(point.metrics))
+        cols = model_columns(spec)
+        err = point.stiffness_error_estimate_N_per_m
+        row.update(zip(cols, (point.width_model, point.discretisation, *err), strict=False))
+        rel = [e / k for e, k in zip(err, point.stiffness_N_per_m, strict=True) if math.isfinite(e)]
+        row[cols[-1]] = 100.0 * max(rel) if rel else math.nan
     return row
 
 

@@ -368,7 +368,7 @@ def sweep_text(rep) -> str:
     run = rep.run
     lines = [f"sweep {run.spec.name}: {len(run.keys)} designs; "
              + ", ".join(f"{k} {v}" for k, v in rep.counts.items() if v),
-             f"Pareto front (range, linearity, safety, mass): {len(rep.front)} designs",
+             rep.model_line, f"Pareto front (range, linearity, safety, mass): {len(rep.front)} designs",
              (f"this run: {len(run.points)} designs in {run.seconds:.2f} s ({run.rate:.1f} designs/s) on "
               f"{run.executor}; {run.skipped} were done already") if run.points
              else f"nothing left to do: all {run.skipped} designs were done already"]

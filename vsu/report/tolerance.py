@@ -1,9 +1,11 @@
 """``vsu tolerance``: the files of a tolerance study (written together, one transaction: :mod:`vsu.output`).
 
 * ``tolerance_samples.csv``: every sample: index, status, reason, the scattered inputs (their keys, in their
-  units) and every quantity (k_v at each load, fit coefficients, range, safety factor, Table 1 tensions);
+  units), every quantity (k_v at each load, fit coefficients, range, safety factor, Table 1 tensions) and its
+  model (width_model, discretisation, the error estimate of k_v at each load);
 * ``tolerance_summary.csv``: per quantity: its unit (that of nominal, mean, std, p5 ... max), nominal, mean,
-  std, cv_percent, p5, p50, p95, min, max, n, and the R^2 of the first-order model;
+  std, cv_percent, p5, p50, p95, min, max, n, the R^2 of the first-order model, and the model (width_model,
+  discretisation; for k_v the nominal's discretisation error estimate and the largest over the samples);
 * ``tolerance_sensitivity.csv``: per quantity (its unit) and input (its unit, that of sigma): change per
   standard deviation (in the quantity's unit), and per cent per +1 % of the input;
 * ``tolerance.pdf``: one page (the spread of k_v at t_max, range and safety factor; the sensitivities).
@@ -23,11 +25,46 @@ from .study_plots import write_tolerance_pdf
 from .tables import write_csv
 from .writer import report_date
 
-__all__ = ["TOLERANCE_FILES", "samples_frame", "summary_frame", "sensitivity_frame", "write_tolerance",
+__all__ = ["TOLERANCE_FILES", "model_of",
+           "samples_frame", "summary_frame", "sensitivity_frame", "write_tolerance",
            "tolerance_dict", "tolerance_lines"]
 
 TOLERANCE_FILES = ("tolerance_samples.csv", "tolerance_summary.csv", "tolerance_sensitivity.csv",
                    "tolerance.pdf")
+
+
+def _error_key(quantity: str) -> str:
+    """The details key of a k_v quantity's error estimate (``k_at_900N_N_per_m`` ->
+    ``stiffness_error_estimate_at_900N_N_per_m``)."""
+    return "stiffness_error_estimate_at_" + quantity[len("k_at_"):]
+
+
+def _finite_max(values) -> float:
+    v = [float(x) for x in values if x is not None and math.isfinite(float(x))]
+    return max(v) if v else math.nan
+
+
+def model_of(res: ToleranceResult) -> dict:
+    """The model the study's numbers come from: the width model and the discretisation of the nominal design,
+    the samples per width model, and per k_v quantity the nominal's discretisation error estimate and the
+    largest over the samples [N/m]; ``max_stiffness_error_estimate_percent`` the largest relative one [%]
+    (NaN on one plain mesh)."""
+    nd, det = res.nominal_details, res.details
+    models: dict[str, int] = {}
+    for m in det.get("width_model", []):
+        if m is not None:
+            models[m] = models.get(m, 0) + 1
+    errors = {}
+    rel = []
+    for q in res.outputs:
+        if q.startswith("k_at_") and _error_key(q) in nd:
+            e = det.get(_error_key(q), [])
+            errors[q] = {"nominal": nd[_error_key(q)], "max": _finite_max(e)}
+            rel += [ei / ki for ei, ki in zip(e, res.outputs[q], strict=True) if ei is not None]
+            rel.append(nd[_error_key(q)] / res.nominal_outputs[q])
+    return {"width_model": nd.get("width_model", ""), "discretisation": nd.get("discretisation", ""),
+            "sample_width_models": models, "stiffness_error_estimate_N_per_m": errors,
+            "max_stiffness_error_estimate_percent": 100.0 * _finite_max(rel)}
 
 
 def samples_frame(res: ToleranceResult):
@@ -36,19 +73,27 @@ def samples_frame(res: ToleranceResult):
     d = {"index": range(len(res.status)), "status": res.status, "reason": res.reasons}
     d.update({k: res.inputs[:, j] for j, k in enumerate(res.keys)})
     d.update(res.outputs)
+    d.update({k: [math.nan if x is None else x for x in v] if k.endswith("_N_per_m")
+              else ["" if x is None else x for x in v] for k, v in res.details.items()})
     return pd.DataFrame(d)
 
 
 def summary_frame(res: ToleranceResult):
     import pandas as pd
 
+    model = model_of(res)
+    errors = model["stiffness_error_estimate_N_per_m"]
     rows = []
     for q, s in res.spreads.items():
         nominal = res.nominal_outputs[q]
+        err = errors.get(q, {})
         rows.append({"quantity": q, "unit": column_unit(q), "nominal": nominal, "mean": s.mean, "std": s.std,
                      "cv_percent": 100.0 * s.std / abs(s.mean) if s.mean else math.nan, "p5": s.p5,
                      "p50": s.p50, "p95": s.p95, "min": s.min, "max": s.max, "n": s.n,
-                     "first_order_r2": res.r2[q]})
+                     "first_order_r2": res.r2[q], "width_model": model["width_model"],
+                     "discretisation": model["discretisation"],
+                     "nominal_error_estimate": err.get("nominal", math.nan),
+                     "max_error_estimate": err.get("max", math.nan)})
     return pd.DataFrame(rows)
 
 
@@ -68,9 +113,12 @@ def tolerance_lines(res: ToleranceResult) -> list[str]:
     d = res.design
     t_max = max(res.loads_N)
     k_max = f"k_at_{t_max:g}N_N_per_m"
+    model = model_of(res)
+    err = model["max_stiffness_error_estimate_percent"]
     lines = [f"design {d.name if d else '?'}: {len(res.status)} samples (Latin hypercube, seed {res.seed}), "
-             f"{res.failed} failed; {res.elements_per_side or 'default'} elements per side; "
-             f"{res.seconds:.2f} s on {res.executor}",
+             f"{res.failed} failed; {res.seconds:.2f} s on {res.executor}",
+             f"width model {model['width_model']}; {model['discretisation']}"
+             + (f"; largest error estimate of k_v {err:.2g} %" if math.isfinite(err) else ""),
              "tolerances: " + ", ".join(f"{t.key} sigma {t.sigma:g} ({t.distribution})"
                                         for t in res.tolerances),
              "",
@@ -92,6 +140,7 @@ def tolerance_dict(res: ToleranceResult) -> dict:
     """``vsu tolerance --json``."""
     return {"design": res.design.name if res.design else None, "samples": len(res.status),
             "failed": res.failed, "seed": res.seed, "seconds": res.seconds, "executor": res.executor,
+            "model": model_of(res),
             "tolerances": [{"key": t.key, "sigma": t.sigma, "distribution": t.distribution}
                            for t in res.tolerances],
             "quantities": {q: {"unit": column_unit(q), "nominal": res.nominal_outputs[q], **vars(s),

@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ...design.mesh import DEFAULT_ELEMENTS_PER_SIDE, check_elements_per_side, check_model
-from ...design.model import Design
+from ...design.mesh import check_elements_per_side, check_model
+from ...design.model import WIDTH_MODELS, Design
 from ...design.schema import design_to_dict, load_design
 from ...errors import AnalysisError, CollisionError, InputError, InstabilityError, NoConvergenceError
 from ...interrupts import checkpoint
@@ -57,12 +57,19 @@ OBJECTIVES = {"range": True, "linearity_max_deviation": False, "min_safety_facto
 #: most designs in one sweep
 MAX_DESIGNS = 10_000_000
 _SPEC_KEYS = ("base", "sample", "count", "levels", "seed", "elements_per_side", "model", "extrapolate",
-              "loads_N", "min_safety_factor", "parameters", "name", "description")
+              "width_model", "loads_N", "min_safety_factor", "parameters", "name", "description")
 
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """What to sweep and how each design is characterised (see the module docstring)."""
+    """What to sweep and how each design is characterised (see the module docstring).
+
+    ``elements_per_side``, ``extrapolate`` and ``width_model`` are as
+    :func:`~vsu.analysis.flexure.characterise.characterise`'s: by default (None) every design is characterised
+    at characterise's default accuracy (the part model, Richardson-extrapolated from 32/64 elements per side
+    with an error estimate per load); a mesh given is solved as given unless ``extrapolate`` is true; the
+    width model defaults to the base design's ``width_model`` key.
+    """
 
     base: Design
     parameters: tuple[Parameter, ...]
@@ -70,9 +77,10 @@ class SweepSpec:
     count: int = 64
     levels: tuple[int, ...] = ()
     seed: int = 0
-    elements_per_side: int = DEFAULT_ELEMENTS_PER_SIDE
+    elements_per_side: int | None = None
     model: str = "quarter"
-    extrapolate: bool = False
+    extrapolate: bool | None = None
+    width_model: str | None = None
     loads_N: tuple[float, ...] = PAPER_LOADS_N
     min_safety_factor: float = 1.0
     name: str = "sweep"
@@ -87,11 +95,22 @@ class SweepSpec:
         """Number of designs."""
         return int(np.prod(self.levels)) if self.sample == "grid" else self.count
 
+    @property
+    def extrapolated(self) -> bool:
+        """Whether the designs are Richardson-extrapolated (default: when no mesh is given)."""
+        return self.elements_per_side is None if self.extrapolate is None else self.extrapolate
+
+    @property
+    def model_name(self) -> str:
+        """The width model asked for: the spec's ``width_model``, else the base design's."""
+        return self.width_model or self.base.width_model
+
     def settings(self) -> dict:
-        """The settings every design is characterised with (what the keys hash, beside the design)."""
+        """The settings every design is characterised with (what the keys hash, beside the design);
+        ``elements_per_side`` None: characterise's default mesh."""
         return {"elements_per_side": self.elements_per_side, "model": self.model,
-                "extrapolate": self.extrapolate, "loads_N": list(self.loads_N),
-                "min_safety_factor": self.min_safety_factor}
+                "extrapolate": self.extrapolated, "width_model": self.model_name,
+                "loads_N": list(self.loads_N), "min_safety_factor": self.min_safety_factor}
 
 
 def _int(d: Mapping, key: str, default: int, low: int, src: str | None) -> int:
@@ -157,12 +176,16 @@ def sweep_spec_from_dict(d: Mapping, source: str = "", base_dir: str | os.PathLi
         count = int(np.prod(levels))
     if count > MAX_DESIGNS:
         raise InputError("count", count, f"at most {MAX_DESIGNS} designs", source=src)
-    n = check_elements_per_side(_int(d, "elements_per_side", DEFAULT_ELEMENTS_PER_SIDE, 2, src))
-    extrapolate = d.get("extrapolate", False)
-    if not isinstance(extrapolate, bool):
+    n = None if d.get("elements_per_side") is None else check_elements_per_side(
+        _int(d, "elements_per_side", 0, 2, src))
+    extrapolate = d.get("extrapolate")
+    if extrapolate is not None and not isinstance(extrapolate, bool):
         raise InputError("extrapolate", extrapolate, "true or false", source=src)
-    if extrapolate and (n % 2 or n < 4):
+    if extrapolate and n is not None and (n % 2 or n < 4):
         raise InputError("elements_per_side", n, "an even number >= 4 with extrapolate = true", source=src)
+    width_model = d.get("width_model")
+    if width_model is not None and width_model not in WIDTH_MODELS:
+        raise InputError("width_model", width_model, "one of " + ", ".join(WIDTH_MODELS), source=src)
     sf = d.get("min_safety_factor", 1.0)
     if isinstance(sf, bool) or not isinstance(sf, (int, float)) or not (math.isfinite(sf) and sf >= 0):
         raise InputError("min_safety_factor", sf, "a number >= 0", source=src)
@@ -170,6 +193,7 @@ def sweep_spec_from_dict(d: Mapping, source: str = "", base_dir: str | os.PathLi
     return SweepSpec(base=base, parameters=tuple(params), sample=sample, count=count, levels=levels,
                      seed=_int(d, "seed", 0, 0, src), elements_per_side=n,
                      model=check_model(d.get("model", "quarter")), extrapolate=extrapolate,
+                     width_model=width_model,
                      loads_N=_loads(d, src), min_safety_factor=float(sf),
                      name=str(name), source=source)
 
@@ -239,6 +263,13 @@ class SweepPoint:
         None when it could not be characterised.
     stiffness_N_per_m : tuple of float
         k_v at the spec's loads (empty when not characterised).
+    width_model : str
+        The model k_v comes from (``CharacterisationResult.model_name``: ``plate-strip``, ``none`` or
+        ``none (outside the plate-strip range: ...)``; "" when not characterised).
+    discretisation : str
+        The discretisation in words (``CharacterisationResult.discretisation``).
+    stiffness_error_estimate_N_per_m : tuple of float
+        The discretisation error estimate of k_v at each load [N/m] (NaN on one plain mesh).
     """
 
     index: int
@@ -248,6 +279,9 @@ class SweepPoint:
     reason: str = ""
     metrics: VariantMetrics | None = None
     stiffness_N_per_m: tuple[float, ...] = ()
+    width_model: str = ""
+    discretisation: str = ""
+    stiffness_error_estimate_N_per_m: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -257,9 +291,10 @@ class _Task:
     base: Design
     keys: tuple[str, ...]
     loads_N: tuple[float, ...]
-    elements_per_side: int
+    elements_per_side: int | None
     model: str
     extrapolate: bool
+    width_model: str
     min_safety_factor: float
     law: QuadraticLaw
 
@@ -280,7 +315,7 @@ def _evaluate(task: _Task, index: int, key: str, values: tuple[float, ...]) -> S
     try:
         design = apply_parameters(task.base, task.keys, values)
         res = characterise(design, task.loads_N, task.elements_per_side, model=task.model,
-                           extrapolate=task.extrapolate)
+                           extrapolate=task.extrapolate, width_model=task.width_model)
     except (InputError, AnalysisError) as exc:
         return SweepPoint(index, key, values, _failure(exc), " ".join(str(exc).split()))
     m = variant_metrics(res, task.law)
@@ -288,7 +323,9 @@ def _evaluate(task: _Task, index: int, key: str, values: tuple[float, ...]) -> S
     if m.min_safety_factor < task.min_safety_factor:
         status = "yield"
         reason = f"safety factor {m.min_safety_factor:.4g} < {task.min_safety_factor:g}"
-    return SweepPoint(index, key, values, status, reason, m, tuple(float(k) for k in res.stiffness_N_per_m))
+    return SweepPoint(index, key, values, status, reason, m, tuple(float(k) for k in res.stiffness_N_per_m),
+                      res.model_name, res.discretisation,
+                      tuple(float(e) for e in res.stiffness_error_estimate_N_per_m))
 
 
 def evaluate_designs(chunk: list[tuple[int, str, tuple[float, ...]]], task: _Task) -> list[SweepPoint]:
@@ -359,8 +396,8 @@ def run_sweep(spec: SweepSpec, info: ExecutorInfo, *, skip: Iterable[str] = (),
     values = sample_values(spec)
     keys = point_keys(spec, values)
     todo = [(i, k, tuple(float(v) for v in values[i])) for i, k in enumerate(keys) if k not in skip]
-    task = _Task(spec.base, spec.keys, spec.loads_N, spec.elements_per_side, spec.model, spec.extrapolate,
-                 spec.min_safety_factor, law or paper_law())
+    task = _Task(spec.base, spec.keys, spec.loads_N, spec.elements_per_side, spec.model, spec.extrapolated,
+                 spec.model_name, spec.min_safety_factor, law or paper_law())
     new: list[SweepPoint] = []
     t0 = time.perf_counter()
     for _, point in map_chunks(info, evaluate_designs, todo, task):

@@ -12,7 +12,8 @@ squares line of each quantity on the standardised inputs, ``y = b0 + sum_i b_i (
 (``b_i``: change per standard deviation; ``b_i x0_i / (sigma_i y0)``: per cent per +1 % of the input).
 
 :func:`monte_carlo` is the generic engine (any picklable ``evaluate(task, values) -> dict``);
-:func:`tolerance_study` runs it on the characterisation.
+:func:`tolerance_study` runs it on the characterisation, at characterise's default accuracy unless a mesh is
+given (the model and the discretisation error estimate per load are kept per sample: ``details``).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import inspect
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -34,10 +35,13 @@ from ..flexure.characterise import characterise, check_loads
 from .executor import ExecutorInfo, map_chunks, open_executor
 from .parameters import apply_parameters, check_parameter_keys, parameter_value
 
-__all__ = ["DISTRIBUTIONS", "Tolerance", "Spread", "Sensitivity", "MonteCarloResult", "ToleranceResult",
+__all__ = ["DETAILS", "DISTRIBUTIONS",
+           "Tolerance", "Spread", "Sensitivity", "MonteCarloResult", "ToleranceResult",
            "sample_inputs", "spread", "sensitivities", "monte_carlo", "tolerance_study", "MAX_SAMPLES"]
 
 DISTRIBUTIONS = ("normal", "uniform")
+#: the key of an evaluation's dict whose values (a dict) are kept per sample but not summarised
+DETAILS = "details"
 #: most samples of one study
 MAX_SAMPLES = 1_000_000
 
@@ -158,6 +162,10 @@ class MonteCarloResult:
         How much of each quantity's variance the first-order model explains.
     seconds : float
     executor : str
+    details : dict of str -> list
+        What ``evaluate`` returned under :data:`DETAILS` (not summarised), per sample (None where the sample
+        failed); ``nominal_details`` at the nominal inputs.
+    nominal_details : dict
     """
 
     keys: tuple[str, ...]
@@ -173,6 +181,8 @@ class MonteCarloResult:
     r2: dict
     seconds: float
     executor: str
+    details: dict = field(default_factory=dict)
+    nominal_details: dict = field(default_factory=dict)
 
     @property
     def failed(self) -> int:
@@ -205,8 +215,10 @@ def monte_carlo(evaluate: Callable, task, nominal: Sequence[float], tolerances: 
         raise InputError("samples", samples, f"an integer from 2 to {MAX_SAMPLES}")
     tolerances = tuple(tolerances)
     x0 = np.asarray(nominal, dtype=float)
-    nominal_out = evaluate(task, tuple(float(v) for v in x0))
+    nominal_out = dict(evaluate(task, tuple(float(v) for v in x0)))
+    nominal_details = dict(nominal_out.pop(DETAILS, {}))
     names = list(nominal_out)
+    details = {k: [None] * samples for k in nominal_details}
     x = sample_inputs(x0, tolerances, samples, seed)
     items = [(i, tuple(float(v) for v in x[i])) for i in range(samples)]
     outputs = {k: np.full(samples, np.nan) for k in names}
@@ -222,6 +234,8 @@ def monte_carlo(evaluate: Callable, task, nominal: Sequence[float], tolerances: 
             else:
                 for k in names:
                     outputs[k][i] = res.get(k, np.nan)
+                for k, v in res.get(DETAILS, {}).items():
+                    details.setdefault(k, [None] * samples)[i] = v
     seconds = time.perf_counter() - t0
     sigma = np.array([t.sigma for t in tolerances])
     z = (x - x0) / sigma
@@ -234,7 +248,8 @@ def monte_carlo(evaluate: Callable, task, nominal: Sequence[float], tolerances: 
                    for t, bi, x0j, sj in zip(tolerances, b, x0, sigma, strict=True)}
     return MonteCarloResult(tuple(t.key for t in tolerances), tolerances, x0, dict(nominal_out), x, outputs,
                             tuple(status), tuple(reasons), {k: spread(outputs[k]) for k in names}, sens, r2,
-                            seconds, (info.description if info is not None else "this process"))
+                            seconds, (info.description if info is not None else "this process"), details,
+                            nominal_details)
 
 
 # --------------------------------------------------------------------------------------- the flexure
@@ -246,18 +261,25 @@ class _Task:
     loads_N: tuple[float, ...]
     elements_per_side: int | None
     model: str
-    extrapolate: bool
+    extrapolate: bool | None
+    width_model: str | None
     joint: object
 
 
 def _characterisation_outputs(task: _Task, values: tuple[float, ...]) -> dict:
-    """The quantities of one sample (SI units, as their names say)."""
+    """The quantities of one sample (SI units, as their names say), and under :data:`DETAILS` its model:
+    width_model, discretisation and the error estimate of k_v at each load."""
     from ..joint import table1
 
     design = apply_parameters(task.base, task.keys, values)
     r = characterise(design, task.loads_N, task.elements_per_side, model=task.model,
-                     extrapolate=task.extrapolate, solid=False)
-    out = {f"k_at_{t:g}N_N_per_m": float(k) for t, k in zip(r.force_N, r.stiffness_N_per_m, strict=True)}
+                     extrapolate=task.extrapolate, solid=False, width_model=task.width_model)
+    out: dict = {f"k_at_{t:g}N_N_per_m": float(k)
+                 for t, k in zip(r.force_N, r.stiffness_N_per_m, strict=True)}
+    details: dict = {"width_model": r.model_name, "discretisation": r.discretisation}
+    details.update({f"stiffness_error_estimate_at_{t:g}N_N_per_m": float(e)
+                    for t, e in zip(r.force_N, r.stiffness_error_estimate_N_per_m, strict=True)})
+    out[DETAILS] = details
     out.update({"fit_a_N_per_m_per_N2": r.fit.a, "fit_b_N_per_m_per_N": r.fit.b, "fit_c_N_per_m": r.fit.c,
                 "range": r.range, "min_safety_factor": r.min_safety_factor})
     if task.joint is not None:
@@ -281,7 +303,8 @@ class ToleranceResult(MonteCarloResult):
 
 def tolerance_study(design: Design, tolerances: Sequence[Tolerance], *, samples: int = 64, seed: int = 0,
                     loads_N: Sequence[float] | None = None, elements_per_side: int | None = None,
-                    model: str = "quarter", extrapolate: bool = False, joint: bool = True,
+                    model: str = "quarter", extrapolate: bool | None = None, width_model: str | None = None,
+                    joint: bool = True,
                     info: ExecutorInfo | None = None,
                     progress: Callable[[int], None] | None = None) -> ToleranceResult:
     """Monte Carlo over manufacturing tolerances of ``design`` (see the module docstring).
@@ -295,8 +318,9 @@ def tolerance_study(design: Design, tolerances: Sequence[Tolerance], *, samples:
     samples : int
     seed : int
         Of the Latin hypercube.
-    loads_N, elements_per_side, model, extrapolate
-        As :func:`vsu.analysis.flexure.characterise.characterise`.
+    loads_N, elements_per_side, model, extrapolate, width_model
+        As :func:`vsu.analysis.flexure.characterise.characterise` (by default its default accuracy: the part
+        model, Richardson-extrapolated from 32/64 elements per side, an error estimate per load).
     joint : bool
         Also the spread of the joint's Table 1 tensions (the paper's joint, exact D_x).
     info : ExecutorInfo, optional
@@ -316,7 +340,7 @@ def tolerance_study(design: Design, tolerances: Sequence[Tolerance], *, samples:
         from ..joint import load_joint
 
         geom = load_joint()
-    task = _Task(design, keys, loads, elements_per_side, model, extrapolate, geom)
+    task = _Task(design, keys, loads, elements_per_side, model, extrapolate, width_model, geom)
     mc = monte_carlo(_characterisation_outputs, task, nominal, tolerances, samples=samples, seed=seed,
                      info=info, progress=progress)
     fields = {f: getattr(mc, f) for f in MonteCarloResult.__dataclass_fields__}
