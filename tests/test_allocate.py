@@ -7,8 +7,8 @@ import json
 
 import numpy as np
 import pytest
+from cli_helpers import one_line, run
 
-from tests.cli_helpers import one_line, run
 from vsu.analysis.allocation import allocate, capability, load_processes, sensitivities
 from vsu.design import load_design
 

@@ -7,8 +7,8 @@ import math
 import sys
 
 import pytest
+from cli_helpers import one_line, run
 
-from tests.cli_helpers import one_line, run
 from tests.design_helpers import example
 from vsu.design import load_design
 from vsu.design.cad.step import read_step_volume, step_available, write_step

@@ -8,12 +8,12 @@ import math
 from pathlib import Path
 
 import numpy as np
+from cli_helpers import one_line, run
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from pypdf import PdfReader
 
 import vsu
-from tests.cli_helpers import one_line, run
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.strength.fatigue import assess_fatigue
 from vsu.analysis.studies.design_search import CHECKS, Candidate, Evaluation, evaluate, make_problem

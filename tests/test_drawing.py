@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from cli_helpers import one_line, run
 
-from tests.cli_helpers import one_line, run
 from vsu.analysis.drawing_check import check_drawing, drawn_values, rounded_design
 from vsu.design import load_design
 from vsu.report.drawing import drawing_figure, iso2768_f

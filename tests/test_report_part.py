@@ -10,8 +10,8 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+from cli_helpers import one_line, run
 
-from tests.cli_helpers import one_line, run
 from vsu.analysis.drawing_check import drawn_values
 from vsu.analysis.part_study import part_study
 from vsu.design import load_design
