@@ -237,9 +237,12 @@ def test_sides_too_thick_for_the_beam_model_are_rejected():
 def test_no_false_collision_on_fine_meshes():
     """The inner edge is offset along the side's normal; near the corner junction nothing is checked."""
     # the plane-strain beam: the test is about the mesh's collision check, not the width model
-    r = characterise(load_design(REFERENCE), [100.0, 500.0, 900.0], 1000, solid=False, dense_points=3,
-                     width_model="none")
-    assert r.stiffness_N_per_m[-1] == pytest.approx(504958.0, rel=1e-4)  # the reference of the part model
+    # a false collision raises AnalysisError; without one, 1000 elements per side give the mesh-converged k
+    # (the default: Richardson-extrapolated from 32/64), not a stored number of ours (measured 1.8e-6 apart)
+    loads = [100.0, 500.0, 900.0]
+    r = characterise(load_design(REFERENCE), loads, 1000, solid=False, dense_points=3, width_model="none")
+    converged = characterise(load_design(REFERENCE), loads, solid=False, dense_points=3, width_model="none")
+    assert np.allclose(r.stiffness_N_per_m, converged.stiffness_N_per_m, rtol=1e-5, atol=0)
 
 
 def test_stress_at_a_very_short_taper_is_that_of_the_thin_section():
