@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 from cli_helpers import one_line, run
+from design_helpers import example
 
-from tests.design_helpers import example
 from vsu.design import load_design
 from vsu.design.cad.dxf import LAYERS, on_layer, write_dxf
 from vsu.design.rhombus.fillet import filleted_profile_area, inner_fillets

@@ -8,8 +8,8 @@ import sys
 
 import pytest
 from cli_helpers import one_line, run
+from design_helpers import example
 
-from tests.design_helpers import example
 from vsu.design import load_design
 from vsu.design.cad.step import read_step_volume, step_available, write_step
 from vsu.design.rhombus.fillet import filleted_volume
@@ -62,7 +62,7 @@ def test_missing_cad_extra_is_one_line_naming_it(tmp_path, capsys, monkeypatch):
 
 @needs_cad
 def test_stack_step_has_every_unit(tmp_path):
-    from tests.test_cad_dxf import stack_of
+    from test_cad_dxf import stack_of
 
     d = stack_of(3)
     res = write_step(d, tmp_path / "stack.step")

@@ -71,7 +71,7 @@ def test_cli_drawing(tmp_path, capsys):
 
 
 def test_stack_drawing_names_its_units():
-    from tests.test_cad_dxf import stack_of
+    from test_cad_dxf import stack_of
 
     c = check_drawing(stack_of(3), (100.0, 500.0, 900.0), elements_per_side=8)
     with pdf_style():

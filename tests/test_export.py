@@ -7,8 +7,8 @@ import re
 
 import numpy as np
 import pytest
+from design_helpers import example
 
-from tests.design_helpers import example
 from vsu.analysis.continuum import ccx
 from vsu.cli import main
 from vsu.design import dump_design_toml

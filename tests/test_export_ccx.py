@@ -20,8 +20,8 @@ import math
 
 import numpy as np
 import pytest
+from design_helpers import example
 
-from tests.design_helpers import example
 from vsu.analysis.continuum import ccx
 from vsu.design.rhombus import ccx_deck as export
 from vsu.design.rhombus.offsets import corner_offsets

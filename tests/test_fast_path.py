@@ -7,10 +7,10 @@ import json
 import numpy as np
 import pytest
 from cli_helpers import completed
+from fem_helpers import cantilever
+from test_fem_solvers import MATTIASSON, elastica_tip
 
 from fem.solvers import solve_load_control
-from tests.fem_helpers import cantilever
-from tests.test_fem_solvers import MATTIASSON, elastica_tip
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.flexure.interpolate import quintic_hermite, quintic_integral
 from vsu.analysis.flexure.richardson import richardson

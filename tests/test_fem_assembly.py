@@ -1,11 +1,11 @@
 """Assembly and the corotational update, against references written here (dense scatter, exact rotation)."""
 
 import numpy as np
+from fem_helpers import cantilever
 
 from fem.assembly import Assembler
 from fem.elements import corotational_beam as beam
 from fem.model import Model
-from tests.fem_helpers import cantilever
 
 
 def _ring(n=12):

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from fem_helpers import cantilever
 
 from fem.errors import ModelError
 from fem.model import Model
@@ -14,7 +15,6 @@ from fem.solvers import (
     solve_displacement_control,
     solve_load_control,
 )
-from tests.fem_helpers import cantilever
 
 LEVELS = np.arange(1.0, 11.0)  # 1, 2, ..., 10
 

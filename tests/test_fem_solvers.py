@@ -3,13 +3,13 @@
 
 import numpy as np
 import pytest
+from fem_helpers import cantilever
 from scipy.optimize import brentq, minimize_scalar
 from scipy.special import ellipe, ellipeinc, ellipk, ellipkinc
 
 from fem.errors import ConvergenceError, ModelError
 from fem.model import Model
 from fem.solvers import Tolerances, solve_arc_length, solve_displacement_control, solve_load_control
-from tests.fem_helpers import cantilever
 
 # Mattiasson (1981), Int. J. Numer. Meth. Eng. 17, table: cantilever under a fixed-direction tip load
 MATTIASSON = {1.0: (0.30172, 0.05643), 2.0: (0.49346, 0.16064), 5.0: (0.71379, 0.38763),

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from design_helpers import example
 
-from tests.design_helpers import example
 from vsu.analysis.continuum.run import central_stiffness
 from vsu.design import load_design, solid
 from vsu.design.rhombus import fillet as F

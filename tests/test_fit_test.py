@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from cli_helpers import one_line, run
+from measured_helpers import machine_text, model_curve, synthetic_record
 
-from tests.measured_helpers import machine_text, model_curve, synthetic_record
 from vsu.analysis.measured.curve import local_stiffness, split_branches
 from vsu.analysis.measured.fit_test import law_from_csv
 from vsu.analysis.measured.reader import parse_measured

@@ -6,8 +6,8 @@ import math
 
 import pytest
 from cli_helpers import completed as _run
+from design_helpers import example
 
-from tests.design_helpers import example
 from vsu.analysis.flexure.characterise import characterise
 from vsu.design import design_from_dict, design_to_dict, load_design
 from vsu.design.rhombus.offsets import FILLET_GAMMA, ROOT_ALPHA, corner_offsets, fillet_tangent_distance

@@ -98,7 +98,7 @@ def test_the_joint_takes_the_reports_measured_law(report, capsys):
 def test_the_recommended_design_of_the_study_is_drawn(report):
     """A recommended stack of three (as ``vsu design`` finds for paper.toml) with every requirement check:
     drawn with its assembly, its checks under the title block, no label over another."""
-    from tests.test_cad_dxf import stack_of
+    from test_cad_dxf import stack_of
 
     d = stack_of(3).with_changes(name="picked", thickness_mm=0.37)
     ratios = {"law": 0.6, "static": 0.5, "notch": 0.8, "fatigue": 0.9, "envelope_x": 0.5, "envelope_y": 0.4,

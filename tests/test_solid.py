@@ -9,8 +9,8 @@ import zipfile
 
 import numpy as np
 import pytest
+from design_helpers import example
 
-from tests.design_helpers import example
 from vsu.design import solid
 from vsu.design.rhombus.fillet import filleted_volume
 from vsu.errors import InputError
