@@ -11,6 +11,14 @@ reachable as attributes without an import, as are ``vsu.design``, ``vsu.analysis
 from __future__ import annotations
 
 import importlib
+import os
+
+# One BLAS/OpenMP thread unless the user asks for more: the solvers factor small banded systems, where a
+# threaded BLAS only spins its threads on a shared machine (vsu report: 0.2-0.3 s less CPU). Set before
+# numpy is first imported, which reads them once.
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+del _name
 
 __version__ = "0.1.0"
 
