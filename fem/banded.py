@@ -52,22 +52,34 @@ def _cholesky_row(U, j, u, kn):
     d = U[j, u]
     if not d > 0.0:
         return False
-    r = 1.0 / math.sqrt(d)
-    U[j, u] = r
-    for a in range(1, kn + 1):  # U[j, j + a], stored at [j + a, u - a]
-        U[j + a, u - a] *= r
-    for a in range(1, kn + 1):  # A[j + a, j + b] -= U[j, j + a] U[j, j + b]
-        ua = U[j + a, u - a]
+    inv = 1.0 / d
+    # A[j + a, j + b] -= A[j, j + a] A[j, j + b] / d with row j unscaled (stored at [j + b, u - b]): the next
+    # pivot waits for one division, not a square root and a division
+    for a in range(1, kn + 1):
+        t = U[j + a, u - a] * inv
         for b in range(a, kn + 1):
-            U[j + b, u + a - b] -= ua * U[j + b, u - b]
+            U[j + b, u + a - b] -= t * U[j + b, u - b]
+    r = math.sqrt(inv)
+    U[j, u] = r
+    for a in range(1, kn + 1):  # then U[j, j + a] = A[j, j + a] / U_jj
+        U[j + a, u - a] *= r
     return True
 
 
 @inline
-def _cholesky(U, u):
+def _copy_band_row(bt, U, i):
+    for k in range(bt.shape[1]):
+        U[i, k] = bt[i, k]
+
+
+@inline
+def _cholesky(bt, U, u):
     n = U.shape[0]
     full = max(0, n - u)
+    for i in range(min(u, n)):
+        _copy_band_row(bt, U, i)
     for j in range(full):  # rows with u rows below them: the loops have constant lengths
+        _copy_band_row(bt, U, j + u)  # (each row copied when the window reaches it: no pass of its own)
         if not _cholesky_row(U, j, u, u):
             return j
     for j in range(full, n):
@@ -79,20 +91,18 @@ def _cholesky(U, u):
 @inline
 def cholesky_into(bt, U):
     """Banded Cholesky ``A = U^T U`` of the row-wise upper band ``bt`` (n, u + 1) into ``U`` (same shape),
-    right-looking as LAPACK's ``pbtf2``: row j of U scaled by ``1 / U_jj``, then the rank-one update of the
-    next ``u`` rows. The half-bandwidth 5 of a chain of 3-DOF nodes (block tridiagonal with 3 x 3 blocks) is
-    compiled with ``u`` a constant (loops of constant length, unrolled: twice as fast).
+    right-looking as LAPACK's ``pbtf2``: the rank-one update of the next ``u`` rows by row j of A and
+    ``1 / d_j`` (the pivot's square root off the critical path), then row j of U scaled by ``1 / U_jj``;
+    each row copied from ``bt`` when the factorisation reaches it. The half-bandwidth 5 of a chain of 3-DOF
+    nodes (block tridiagonal with 3 x 3 blocks) is compiled with ``u`` a constant (loops of constant length,
+    unrolled: twice as fast).
 
     ``U`` is stored as ``bt`` except that the diagonal slot ``U[j, u]`` holds ``1 / U_jj`` (the solves
     multiply instead of divide). Returns -1 on success, else the equation whose pivot was not positive."""
-    n, w = bt.shape
-    for i in range(n):  # (loops rather than U[:, :] = bt: numba's shape-mismatch error path costs seconds to
-        for j in range(w):  # compile)
-            U[i, j] = bt[i, j]
-    u = w - 1
-    if u == 5:
-        return _cholesky(U, 5)
-    return _cholesky(U, u)
+    u = bt.shape[1] - 1  # (rows copied by loops rather than U[:, :] = bt: numba's shape-mismatch error path
+    if u == 5:  # costs seconds to compile)
+        return _cholesky(bt, U, 5)
+    return _cholesky(bt, U, u)
 
 
 @inline
