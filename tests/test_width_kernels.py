@@ -70,3 +70,34 @@ def test_compiled_fixed_point_is_the_beam_and_the_strip_in_equilibrium():
     again = strip.delta_moment(kappa[gauss_el], kappa)
     assert np.max(np.abs(again - dm)) <= 1e-8 * np.max(np.abs(mesh.model.EI * kappa))
     assert abs(delta / mesh.elongation(plain.u) - 1) > 1e-3  # the strip matters
+
+
+def test_coupled_tangent_is_the_fixed_points_derivative():
+    """k's width ratio from the tangents of the plane-strain beam and of the coupled beam-strip system at
+    one fixed point against the central differences of delta at t (1 -+ 1e-3) (their truncation error ~1e-7
+    of the slopes, cancelling in the ratio to ~1e-9), with and without the strip; at zero load the limit,
+    and delta's ratio there the tangents'."""
+    design = load_design("reference")
+    mesh = build_mesh(design, 16, "quarter")
+    loads = np.array([0.0, 50.0, 600.0])
+    kr, dr, _, _ = width.width_ratios(design, mesh, loads, 1e-12)
+    strip, gauss_el = width._strip_of(design, mesh)
+    beam = width._Beam(mesh)
+    h = 1e-3
+    for t, k_ratio in zip(loads[1:], kr[1:], strict=True):
+        plain = beam.plain(np.array([t * (1 - h), t * (1 + h)]))
+        dw, d0 = [], []
+        for s, tt in zip(plain, (t * (1 - h), t * (1 + h)), strict=True):
+            it, dm = width._iterate(s), np.full(beam.EI.size, np.nan)
+            beam.work.q[:] = s.q
+            strip.reset()
+            dw.append(width._fixed_point(beam, strip, gauss_el, tt, it, dm, 1e-13)[0])
+            d0.append(beam.read(s)[0])
+        assert k_ratio == pytest.approx((d0[1] - d0[0]) / (dw[1] - dw[0]), rel=2e-8)
+    plain0 = beam.plain(np.array([0.0, 1e-5]))  # zero load: the secant of the linear strip
+    it, dm = width._iterate(plain0[1]), np.full(beam.EI.size, np.nan)
+    beam.work.q[:] = plain0[1].q
+    strip.reset()
+    secant = beam.read(plain0[1])[0] / width._fixed_point(beam, strip, gauss_el, 1e-5, it, dm, 1e-13)[0]
+    assert kr[0] == pytest.approx(secant, rel=1e-8) and dr[0] == pytest.approx(1 / kr[0], rel=1e-14)
+    assert kr[0] < 0.99 and kr[2] > 1.0  # the strip softens at zero load, stiffens under load

@@ -234,7 +234,8 @@ class PlateStrip:
         self.arrays = StripArrays(*_csr(self._pair_weight), *_csr(self._band_map), self._rows0,
                                   *_csr(self._poisson_load), np.ascontiguousarray(self.fy), *_csr(self.Xv),
                                   np.ascontiguousarray(self._m0), np.ascontiguousarray(self._edge),
-                                  -self._D_eval * self.nu, self.E * self.h_eval, REFINE_MAX, REFINE_RTOL,
+                                  -self._D_eval * self.nu, self.E * self.h_eval, pi.astype(np.int64),
+                                  pk.astype(np.int64), REFINE_MAX, REFINE_RTOL,
                                   REFINE_RATE)
         self.work = StripWork(np.empty((self.n, self.u + 1)), np.empty((self.n, self.u + 1)),
                               np.empty(self.n), np.zeros(5, dtype=np.int64))

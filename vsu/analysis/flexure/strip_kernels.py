@@ -8,17 +8,19 @@ call per load, no Python per iteration). The arrays they take are built by the s
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
 
 from fem._jit import jit
-from fem.banded import CHOLESKY, LU
-from fem.refine import refined_solve_into
-from fem.solvers.newton import FIXED_LOAD, Control, Loading, newton_core
+from fem.banded import CHOLESKY, LU, cholesky_rows_factor_into, cholesky_solve_into, factor_into, solve_into
+from fem.refine import refined_solve_into, row_band_matvec
+from fem.solvers.newton import FIXED_LOAD, Control, Iterate, Loading, newton_core
 
 __all__ = ["StripArrays", "StripWork", "BeamLoads", "strip_moment", "fixed_point", "curvatures",
-           "FP_CONVERGED", "FP_BEAM_FAILED", "FP_STRIP_SINGULAR", "FP_NO_FIXED_POINT"]
+           "tangent_elongation", "beam_newton", "width_nodes", "FP_CONVERGED", "FP_BEAM_FAILED",
+           "FP_STRIP_SINGULAR", "FP_NO_FIXED_POINT"]
 
 #: outcomes of :func:`fixed_point`
 FP_CONVERGED, FP_BEAM_FAILED, FP_STRIP_SINGULAR, FP_NO_FIXED_POINT = 0, 1, 2, 3
@@ -53,6 +55,9 @@ class StripArrays(NamedTuple):
     #: (m,) -D nu and E h at the evaluation points
     poisson_eval: np.ndarray
     eh_eval: np.ndarray
+    #: (n_pairs,) the x DOFs (in the band's numbering) of each kappa^2 pair (whose block is ``m0``)
+    pair_i: np.ndarray
+    pair_k: np.ndarray
     #: refinement of :func:`fem.refine.refined_solve` (``rtol``: of a solve to be exact)
     max_steps: int
     rtol: float
@@ -163,7 +168,7 @@ def curvatures(q, EI, kappa):
 
 
 @jit
-def _beam_newton(arrays, bl, dm, it, work, max_corrections):
+def beam_newton(arrays, bl, dm, it, work, max_corrections):
     """Newton of the beam under the tension and the element moments ``dm`` (nodal moments dm at each
     element's first node, -dm at its second) from the iterate ``it`` (in place), at most
     ``max_corrections`` corrections. Returns (converged, usable: the last iterate's residual finite and
@@ -220,7 +225,7 @@ def fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, tol, max_iter, inner
     corrections = bl.max_corrections if inner <= 0 else min(inner, bl.max_corrections)
     rtol = max(sa.rtol, 1e-5)
     for k in range(1, max_iter + 1):
-        _, usable = _beam_newton(arrays, bl, dm, it, work, corrections)
+        _, usable = beam_newton(arrays, bl, dm, it, work, corrections)
         if not usable:
             return FP_BEAM_FAILED, k
         curvatures(work.q, bl.EI, kappa)
@@ -233,7 +238,192 @@ def fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, tol, max_iter, inner
             dm[e] = new[e]
         change = dmax / max(mmax, 1e-300)
         if change <= tol:
-            converged, _ = _beam_newton(arrays, bl, dm, it, work, bl.max_corrections)
+            converged, _ = beam_newton(arrays, bl, dm, it, work, bl.max_corrections)
             return (FP_CONVERGED if converged else FP_BEAM_FAILED), k
         rtol = max(sa.rtol, 1e-2 * change)
     return FP_NO_FIXED_POINT, max_iter
+
+
+@jit
+def _strip_linearised(sa, sw, kappa):
+    """What the strip's derivative at its last solution ``sw.z`` (curvature ``kappa``) reuses: my0 z per x
+    DOF (nxf, ny), and per evaluation point m0 aw (m, ny) and int w^2 dy (m,), aw = w(x_e) in the shapes."""
+    nxf, ny, m = sa.pl_ptr.shape[0] - 1, sa.fy.shape[0], kappa.shape[0]
+    z = sw.z
+    y = np.zeros((nxf, ny))
+    for i in range(nxf):
+        for a in range(ny):
+            s = 0.0
+            for b in range(ny):
+                s += sa.m0[a, b] * z[i * ny + b]
+            y[i, a] = s
+    g, w2 = np.empty((m, ny)), np.empty(m)
+    aw = np.empty(ny)
+    for e in range(m):
+        for a in range(ny):
+            s = 0.0
+            for j in range(sa.xv_ptr[e], sa.xv_ptr[e + 1]):
+                s += sa.xv_val[j] * z[sa.xv_idx[j] * ny + a]
+            aw[a] = s
+        w2[e] = 0.0
+        for b in range(ny):
+            s = 0.0
+            for a in range(ny):
+                s += aw[a] * sa.m0[a, b]
+            g[e, b] = s
+            w2[e] += s * aw[b]
+    return y, g, w2
+
+
+@jit
+def _strip_tangent_step(sa, sw, gauss_el, kappa, lin, dk, dz, out):
+    """One step of the strip's derivative at the curvature ``kappa`` (its band ``sw.rows``, solution
+    ``sw.z``, ``lin`` from :func:`_strip_linearised`) in the direction ``dk`` of the element curvatures:
+    A dz = d(rhs) - dA z (dA from the kappa^2 term, d(rhs) the Poisson load of dk) by one refinement step
+    of ``dz`` on the strip's factor ``sw.U`` (of a nearby matrix); dDelta M = 2 (-D nu d(slope) + E h (dk
+    int w^2 + 2 kappa int w dw)) into ``out``."""
+    y, g, w2 = lin
+    ng, npairs = gauss_el.shape[0], sa.pw_ptr.shape[0] - 1
+    nxf, ny, n = sa.pl_ptr.shape[0] - 1, sa.fy.shape[0], dz.shape[0]
+    dkg, w = np.empty(ng), np.empty(ng)
+    for q in range(ng):
+        dkg[q] = dk[gauss_el[q]]
+        w[q] = 2.0 * kappa[gauss_el[q]] * dkg[q]  # d(kappa^2)
+    pairs = np.empty(npairs)
+    _csr_matvec(sa.pw_ptr, sa.pw_idx, sa.pw_val, w, pairs)
+    px = np.empty(nxf)
+    _csr_matvec(sa.pl_ptr, sa.pl_idx, sa.pl_val, dkg, px)
+    r = np.empty(n)
+    row_band_matvec(sw.rows, dz, r)
+    for i in range(nxf):
+        for a in range(ny):
+            r[i * ny + a] = px[i] * sa.fy[a] - r[i * ny + a]
+    for p in range(npairs):  # - dA z: each x pair's block my0 (symmetric) times the pair's d(weight)
+        i, k, c = sa.pair_i[p], sa.pair_k[p], pairs[p]
+        for a in range(ny):
+            r[i * ny + a] -= c * y[k, a]
+        if i != k:
+            for a in range(ny):
+                r[k * ny + a] -= c * y[i, a]
+    step = np.empty(n)
+    cholesky_solve_into(sw.U, r, step)
+    for i in range(n):
+        dz[i] += step[i]
+    for e in range(out.shape[0]):
+        slope, dw2 = 0.0, 0.0
+        for a in range(ny):
+            da = 0.0
+            for j in range(sa.xv_ptr[e], sa.xv_ptr[e + 1]):
+                da += sa.xv_val[j] * dz[sa.xv_idx[j] * ny + a]
+            slope += da * sa.edge[a]
+            dw2 += 2.0 * g[e, a] * da
+        out[e] = 2.0 * (sa.poisson_eval[e] * slope + sa.eh_eval[e] * (dk[e] * w2[e] + kappa[e] * dw2))
+
+
+@jit
+def _curvature_change(arrays, bl, du, dk):
+    """The element curvatures' change ``dk`` for the change ``du`` of the equations: kappa = (M2 - M1) /
+    (2 EI) = (theta_2l - theta_1l) / l0 in the linear local law, whose chord rotations cancel."""
+    for e in range(dk.shape[0]):
+        r0 = du[bl.eq0[e]] if bl.eq0[e] >= 0 else 0.0
+        r1 = du[bl.eq1[e]] if bl.eq1[e] >= 0 else 0.0
+        dk[e] = (r1 - r0) / arrays.l0[e]
+
+
+@jit
+def tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F_ref, elong, strip, tol, max_apply):
+    """d delta / dt at the beam's last evaluation in ``work`` (the converged iterate of :func:`fixed_point`
+    or of a plane-strain state): (K_t - B dDelta M/du) du = F_ref, with ``strip`` the strip's Delta M
+    coupled (its band and solution at that curvature in ``sw``), else the plain beam; ``F_ref`` (n_eq,)
+    the load of a unit tension, ``elong`` (n_eq,) delta's coefficients. The coupling is iterated on the
+    beam's factor, du = K_t^-1 (F_ref + B dDelta M(du)), until d delta / dt changes by less than ``tol`` of
+    itself (at most ``max_apply`` strip derivatives). Returns (d delta / dt, strip derivatives,
+    outcome)."""
+    n_eq, m = F_ref.shape[0], bl.EI.shape[0]
+    code, _, _, _ = factor_into(work.bt, work.U, work.W, work.L, work.piv)
+    if code != CHOLESKY and code != LU:
+        return math.nan, 0, FP_BEAM_FAILED
+    du, rhs = np.empty(n_eq), np.empty(n_eq)
+    solve_into(code, work.U, work.W, work.L, work.piv, F_ref, du)
+    d = 0.0
+    for i in range(n_eq):
+        d += elong[i] * du[i]
+    if not strip:
+        return d, 0, FP_CONVERGED
+    kappa, dk, ddm = np.empty(m), np.empty(m), np.empty(m)
+    curvatures(work.q, bl.EI, kappa)
+    if sw.state[0] == 0:  # no factor at hand (a fixed point of a straight beam): the strip's own
+        if cholesky_rows_factor_into(sw.rows, sw.U)[0] != CHOLESKY:
+            return math.nan, 0, FP_STRIP_SINGULAR
+        sw.state[0] = 1
+        sw.state[1] += 1
+    lin = _strip_linearised(sa, sw, kappa)
+    dz = np.zeros(sw.z.shape[0])
+    for j in range(1, max_apply + 1):
+        if j == max_apply // 2:  # the refinement on the strip's factor stalls: a new factor
+            if cholesky_rows_factor_into(sw.rows, sw.U)[0] != CHOLESKY:
+                return math.nan, j, FP_STRIP_SINGULAR
+            sw.state[1] += 1
+        _curvature_change(arrays, bl, du, dk)
+        _strip_tangent_step(sa, sw, gauss_el, kappa, lin, dk, dz, ddm)
+        sw.state[3] += 1
+        for i in range(n_eq):
+            rhs[i] = F_ref[i]
+        for e in range(m):
+            if bl.eq0[e] >= 0:
+                rhs[bl.eq0[e]] += ddm[e]
+            if bl.eq1[e] >= 0:
+                rhs[bl.eq1[e]] -= ddm[e]
+        solve_into(code, work.U, work.W, work.L, work.piv, rhs, du)
+        last, d = d, 0.0
+        for i in range(n_eq):
+            d += elong[i] * du[i]
+        if abs(d - last) <= tol * abs(d):
+            return d, j, FP_CONVERGED
+    return d, max_apply, FP_NO_FIXED_POINT
+
+
+@jit
+def _dot(a, b):
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * b[i]
+    return s
+
+
+@jit
+def width_nodes(arrays, bl, sa, sw, gauss_el, loads, F_ref, plain, work, elong, elong_eq, fp, tangent, out):
+    """At each tension ``loads[i]`` from the plane-strain state ``plain`` (an :class:`Iterate` of stacked
+    arrays, (nodes, ...) each, and the local forces (nodes, m, 3)): the plain beam's d delta / dt, the fixed
+    point with the strip (:func:`fixed_point` with ``fp = (tol, max_iter, inner)``, a fresh strip factor)
+    and the coupled d delta / dt (:func:`tangent_elongation`, ``tangent = (tol, max_apply)``), into ``out``
+    (nodes, 4): (delta, delta with the strip, their tangents). ``bl.F_t`` is overwritten. Returns
+    (outcome, the node it failed at or -1, the fixed points' iterations)."""
+    pu, px, pul, ppsi, pthl, pq = plain
+    m = bl.EI.shape[0]
+    dm, zero = np.empty(m), np.zeros(m)
+    its = 0
+    for i in range(loads.shape[0]):
+        for j in range(F_ref.shape[0]):
+            bl.F_t[j] = loads[i] * F_ref[j]
+        it = Iterate(pu[i].copy(), px[i].copy(), pul[i].copy(), ppsi[i].copy(), pthl[i].copy())
+        out[i, 0] = _dot(elong, it.u)
+        beam_newton(arrays, bl, zero, it, work, 0)  # the plane-strain tangent at the plain state
+        out[i, 2], _, outcome = tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F_ref, elong_eq, False,
+                                                   tangent[0], tangent[1])
+        if outcome != FP_CONVERGED:
+            return outcome, i, its
+        work.q[:] = pq[i]
+        dm[:] = np.nan
+        sw.state[0] = 0  # a new load: factorised at its start (refining the last load's factor stalls)
+        sw.state[2] = 0
+        outcome, k = fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, fp[0], fp[1], fp[2])
+        its += k
+        if outcome != FP_CONVERGED:
+            return outcome, i, its
+        out[i, 1] = _dot(elong, it.u)
+        out[i, 3], _, outcome = tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F_ref, elong_eq, True,
+                                                   tangent[0], tangent[1])
+        if outcome != FP_CONVERGED:
+            return outcome, i, its
+    return FP_CONVERGED, -1, its

@@ -25,12 +25,20 @@ from ...design.mesh import build_mesh
 from ...design.model import WIDTH_MODELS
 from ...errors import AnalysisError, InputError
 from .strip import PlateStrip
-from .strip_kernels import FP_BEAM_FAILED, FP_NO_FIXED_POINT, FP_STRIP_SINGULAR, BeamLoads, fixed_point
+from .strip_kernels import (
+    FP_BEAM_FAILED,
+    FP_CONVERGED,
+    FP_NO_FIXED_POINT,
+    FP_STRIP_SINGULAR,
+    BeamLoads,
+    fixed_point,
+    width_nodes,
+)
 
 __all__ = ["ashwell_phi", "ashwell_lambda", "searle_beta", "PlateStrip", "geometric_validity",
            "out_of_range_warning", "out_of_range_band", "width_ratios", "within_validity", "VALIDITY_TEXT",
            "WidthCorrection", "width_correction", "WIDTH_MODELS", "VALIDITY", "DEFAULT_TOLERANCE",
-           "width_ratios_on_levels", "ZERO_LOAD_FRACTION"]
+           "width_ratios_on_levels"]
 
 #: the measured validity range: (b/L), (b/h), (beta at the most curved element), worst |k error| [%]
 VALIDITY = {"width_over_length": (0.089, 2.15), "width_over_thickness": (13.5, 325.0),
@@ -44,13 +52,13 @@ VALIDITY_TEXT = (f"plate-strip width model (Searle 1908, Ashwell 1950): within "
                  f"{VALIDITY['searle_beta'][1]:g}")
 #: the fixed point stops when Delta M changes by less than this fraction of the largest moment
 DEFAULT_TOLERANCE = 1e-6
+#: iterations of the fixed point at most
+MAX_ITERATIONS = 40
 #: Newton corrections of the beam per iteration of the fixed point (its last solve converges; 0: each)
 INNER_CORRECTIONS = 1
-#: relative load step of the central differences of delta (the same stencil with and without the width)
-REL_STEP = 0.01
-#: the load, as a fraction of the smallest node, at which the ratios' limit at zero load is taken (the strip
-#: is linear in the curvature there)
-ZERO_LOAD_FRACTION = 1e-3
+#: the coupled tangent's iteration stops when d delta / dt changes by less than this fraction, or fails
+#: after TANGENT_MAX strip derivatives
+TANGENT_RTOL, TANGENT_MAX = 1e-8, 16
 #: the nodes of :func:`width_ratios_on_levels`: 0, t_min / 3, 2 t_min / 3, then t_min + j (t_max - t_min) / 8
 NODE_STEPS = (0, 1, 3, 6, 8)
 _TOLERANCES = Tolerances()  # Newton's of the fixed point (fem's defaults)
@@ -174,6 +182,8 @@ class _Beam:
         n, m = self.model.n_dofs, el.shape[0]
         #: delta = elongation . u (the mesh's elongation is linear in the displacements)
         self.elongation = mesh.elongations(np.eye(n).reshape(n, -1, 3))
+        self.elongation_eq = np.ascontiguousarray(self.elongation[asm.dof_of_eq])
+        self.F_ref = np.ascontiguousarray(system.F_ref_eq, dtype=float)
         U, W, L, piv = factor_workspace(asm.n_eq, asm.bandwidth)
         tol = _TOLERANCES
         #: Newton solves and residual evaluations of the fixed points
@@ -249,53 +259,64 @@ def out_of_range_band(design) -> str:
             f"to +1 % (wide strips, measured) of it")
 
 
-def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE, linear_below: float = 0.0):
-    """k_width / k and delta_width / delta of the quarter beam ``mesh`` at the tensions ``loads`` (> 0)
+def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE):
+    """k_width / k and delta_width / delta of the quarter beam ``mesh`` at the tensions ``loads`` (>= 0)
     [-], Searle's beta at the most curved element, and the fixed point's iterations.
 
-    At each load t the beam is solved at t (1 -+ :data:`REL_STEP`) with the plate strip's Delta M as
-    self-equilibrated element moments, iterated to a fixed point (Delta M changing by less than
-    ``tolerance`` of the largest moment); the ratios are those of the central differences (and the means)
-    of delta with and without Delta M on that same stencil, so that the stencil's error cancels. At a
-    load up to ``linear_below`` [N] (standing for the limit at zero load, where delta is nearly
-    proportional to t with and without the width) both ratios come from the fixed point at t (1 -
-    REL_STEP) alone, k_width / k = delta / delta_width: the secant ratio, about half as far from the
-    t -> 0 limit as the stencil's tangent ratio (the reference at 0.033 N: 1.7e-6 apart).
+    At each load t the beam is solved with the plate strip's Delta M as self-equilibrated element moments,
+    iterated to a fixed point (Delta M changing by less than ``tolerance`` of the largest moment); k's ratio
+    is that of the tangents d delta / dt of the plane-strain beam and of the coupled beam-strip system
+    there (:func:`~vsu.analysis.flexure.strip_kernels.tangent_elongation`: the beam's factor and the
+    strip's derivative), delta's that of the two states. At zero load both are the tangents' ratio (the
+    limit of delta's ratio), the strip linear in the curvature.
     """
     strip, gauss_el = _strip_of(design, mesh)
-    force = np.asarray(loads, float)
-    levels = np.column_stack([force * (1 - REL_STEP), force * (1 + REL_STEP)]).ravel()
-    kr, dr, beta, its = [], [], [], 0
+    force = np.ascontiguousarray(loads, dtype=float)
     h = mesh.h_end.mean(axis=1)
+    out = np.empty((force.size, 4))
     try:
         beam = _Beam(mesh)
-        plain = beam.plain(levels)
-        for i in range(force.size):
-            (lo0, klo), (hi0, khi) = (beam.read(plain[2 * i + j]) for j in (0, 1))
-            it, dm = _iterate(plain[2 * i]), np.full(beam.EI.size, np.nan)
-            beam.work.q[:] = plain[2 * i].q
-            strip.reset()  # a new load: factorised at its start (refining the last load's factor stalls)
-            lo, its_lo = _fixed_point(beam, strip, gauss_el, levels[2 * i], it, dm, tolerance)
-            if force[i] <= linear_below:
-                up = (1 + REL_STEP) / (1 - REL_STEP)  # delta proportional to t
-                hi, its_hi, hi0 = lo * up, 0, lo0 * up
-            else:
-                hi, its_hi = _fixed_point(beam, strip, gauss_el, levels[2 * i + 1], it, dm, tolerance)
-            kr.append((hi0 - lo0) / (hi - lo))
-            dr.append((hi + lo) / (hi0 + lo0))
-            beta.append(float(np.max(searle_beta(design.geometry.width_m, h, 0.5 * (klo + khi)))))
-            its += its_lo + its_hi
+        if beam.system.has_prescribed:  # pragma: no cover - the quarter model is load-driven
+            raise AnalysisError("width model: a quarter beam with prescribed displacements")
+        plain = beam.plain(force)
+        stacked = (np.stack([np.asarray(s.u, float).reshape(-1) for s in plain]),
+                   *(np.stack([np.asarray(getattr(s, f), float) for s in plain])
+                     for f in ("chord", "stretch", "psi", "theta_local", "q")))
+        outcome, at, its = width_nodes(beam.system.asm.arrays, beam.loads(0.0), strip.arrays, strip.work,
+                                       gauss_el, force, beam.F_ref, stacked,
+                                       beam.work, beam.elongation, beam.elongation_eq,
+                                       (tolerance, MAX_ITERATIONS, INNER_CORRECTIONS),
+                                       (TANGENT_RTOL, TANGENT_MAX), out)
     except FemError as exc:
         raise AnalysisError(f"{design.name}: width model: FE solve failed: {exc}") from exc
-    return np.array(kr), np.array(dr), np.array(beta), its
+    if outcome != FP_CONVERGED:
+        _failed(design, outcome, force[at], strip)
+    d0, dw, k0, kw = out.T
+    kr = k0 / kw
+    dr = np.where(force > 0, dw / np.where(force > 0, d0, 1.0), kw / k0)
+    beta = np.array([np.max(searle_beta(design.geometry.width_m, h, beam.read(s)[1])) for s in plain])
+    return kr, dr, beta, int(its)
+
+
+def _failed(design, outcome, t, strip):
+    """Raise the error of a failed :func:`~vsu.analysis.flexure.strip_kernels.width_nodes` at tension t."""
+    if outcome == FP_BEAM_FAILED:
+        raise AnalysisError(f"{design.name}: width model: FE solve failed: no convergence of the beam at "
+                            f"t = {t:g} N within {_TOLERANCES.max_iter} corrections")
+    if outcome == FP_STRIP_SINGULAR:
+        strip.reset()
+        raise AnalysisError(f"{design.name}: width model: FE solve failed: plate strip: the matrix is not "
+                            f"positive definite")
+    raise AnalysisError(f"{design.name}: width model: no fixed point at t = {t:g} N within "
+                        f"{MAX_ITERATIONS} iterations (or no tangent within {TANGENT_MAX} strip derivatives)")
 
 
 def width_ratios_on_levels(design, mesh, levels, t_min: float, tolerance: float = DEFAULT_TOLERANCE):
     """:func:`width_ratios` at every load of ``levels`` (>= 0, ascending, up to t_max), solved at 8 nodes
-    (0, t_min / 3, 2 t_min / 3, t_min + {1, 3, 6, 8} (t_max - t_min) / 8; zero load as its limit at
-    :data:`ZERO_LOAD_FRACTION` of the next node) and interpolated between them by a not-a-knot cubic spline
-    in sqrt(t). Measured at the paper's loads (64 elements per side, the reference and six variants)
-    against the ratios solved at all 13 levels: within 7e-6 in k and delta. With 8 levels or fewer, each is
+    (0, t_min / 3, 2 t_min / 3, t_min + {1, 3, 6, 8} (t_max - t_min) / 8) and interpolated between them
+    by a not-a-knot cubic spline in sqrt(t). Measured at the paper's loads (64 elements per side, the
+    reference and six variants) against the ratios solved at every level and between them (100..900 N,
+    50 N apart): within 9.3e-6 in k and delta (7 nodes: 6.5e-5). With 8 levels or fewer, each is
     solved."""
     from scipy.interpolate import CubicSpline
 
@@ -306,15 +327,10 @@ def width_ratios_on_levels(design, mesh, levels, t_min: float, tolerance: float 
     else:
         nodes = np.r_[0.0, t_min / 3.0, 2.0 * t_min / 3.0,
                       t_min + (t_max - t_min) * np.asarray(NODE_STEPS, float) / 8.0]
-    positive = nodes[nodes > 0]
-    zero = ZERO_LOAD_FRACTION * positive.min()
-    linear = zero if np.any(nodes <= 0) else 0.0
-    nodes[nodes <= 0] = zero  # the ratios' limit at zero load
-    kr, dr, beta, its = width_ratios(design, mesh, nodes, tolerance, linear)
+    kr, dr, beta, its = width_ratios(design, mesh, nodes, tolerance)
     if levels.size <= 8:
         return kr, dr, beta, its
-    s = np.sqrt(np.maximum(levels, nodes[0]))
-    out = [CubicSpline(np.sqrt(nodes), v)(s) for v in (kr, dr, beta)]
+    out = [CubicSpline(np.sqrt(nodes), v)(np.sqrt(levels)) for v in (kr, dr, beta)]
     return out[0], out[1], out[2], its
 
 
