@@ -170,50 +170,82 @@ def test_the_halves_drawn_in_two_processes_join_into_the_same_pdf(report, tmp_pa
     assert [t in p.extract_text() for p, t in zip(pages, PAGE_TITLES, strict=True)] == [True] * len(pages)
 
 
-def test_an_interrupted_pdf_stops_its_child_at_once(tmp_path, monkeypatch):
-    """Ctrl-C (or SIGTERM) while the parent draws its half: write_pdf does not wait for the forked child to
-    finish its half (nor leave it drawing into the folder the caller is about to remove): the child is
-    killed and reaped before the interrupt goes on, and the PDF's working folder is gone."""
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie (an orphan's zombie waits for init to reap it)."""
+    from pathlib import Path
+
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    return "\nState:\tZ" not in status
+
+
+def test_an_interrupted_pdf_stops_its_drawing_processes_at_once(tmp_path, monkeypatch):
+    """Ctrl-C (or SIGTERM) while the drawing processes draw: write_pdf does not wait for them to finish (nor
+    leave them drawing): the first is killed and reaped before the interrupt goes on, the second (its own
+    child) dies with it, and the PDF's working folder is gone."""
     import os
     import signal
+    import threading
     import time
     import types
 
     from vsu.report import plots
 
     if not plots._parallel():
-        pytest.skip("the second half is drawn in a forked process on Linux with two cores or more only")
+        pytest.skip("the pages are drawn in forked processes on Linux with two cores or more only")
     parent = os.getpid()
+    (tmp_path / "pids").mkdir()
     children = []
 
     def render(path, rep, date, numbers, styles):
-        if os.getpid() != parent:  # the child: a half that would take an hour
+        if os.getpid() != parent:  # a drawing process: a part that would take an hour
+            (tmp_path / "pids" / str(os.getpid())).touch()
             time.sleep(3600)
-        raise KeyboardInterrupt
+        raise AssertionError("the parent drew pages")
 
     def forked(*args):
         children.append(real_forked(*args))
         return children[-1]
 
-    def waited_for_the_child(signum, frame):
-        raise AssertionError("write_pdf waited for the child's half after an interrupt")
+    def waited_for_the_children(signum, frame):
+        raise AssertionError("write_pdf waited for the drawing processes after an interrupt")
+
+    def interrupt_once_both_draw():
+        for _ in range(600):
+            if len(list((tmp_path / "pids").iterdir())) == 2:
+                break
+            time.sleep(0.05)
+        os.kill(parent, signal.SIGINT)
 
     real_forked = plots._render_forked
     monkeypatch.setattr(plots, "_render", render)
     monkeypatch.setattr(plots, "_render_forked", forked)
     monkeypatch.setattr(plots, "variant_styles", lambda comparison: None)
-    previous = signal.signal(signal.SIGALRM, waited_for_the_child)
-    signal.alarm(30)
+    out = tmp_path / "out"
+    out.mkdir()
+    previous = signal.signal(signal.SIGALRM, waited_for_the_children)
+    previous_int = signal.signal(signal.SIGINT, signal.default_int_handler)  # a background job ignores it
+    signal.alarm(60)
     try:
+        threading.Thread(target=interrupt_once_both_draw, daemon=True).start()
         with pytest.raises(KeyboardInterrupt):
-            plots.write_pdf(tmp_path / "r.pdf", types.SimpleNamespace(comparison=None), None)
+            plots.write_pdf(out / "r.pdf", types.SimpleNamespace(comparison=None), None)
     finally:
         signal.alarm(0)
         signal.signal(signal.SIGALRM, previous)
+        signal.signal(signal.SIGINT, previous_int)
     assert len(children) == 1
     with pytest.raises(ChildProcessError):  # killed and already reaped: no such child any more
         os.waitpid(children[0], os.WNOHANG)
-    assert list(tmp_path.iterdir()) == []
+    pids = [int(p.name) for p in (tmp_path / "pids").iterdir()]
+    assert len(pids) == 2 and children[0] in pids
+    deadline = time.monotonic() + 10.0
+    while any(_alive(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert [pid for pid in pids if _alive(pid)] == []
+    assert list(out.iterdir()) == []
 
 
 def test_pages_say_what_the_team_needs(report):

@@ -221,22 +221,26 @@ def build_report(variants: Iterable[Design | str | os.PathLike] | str | os.PathL
     if measured is not None:
         check_measured(measured)
     date = report_date() if date is None else date
-    with gc_frozen():
-        study = run_study(variants, reference, settings, progress, requirement=requirement)
-        out = Path(out_dir) if out_dir is not None else default_report_dir()
-        return _finish(study, out, date, measured, progress, output)
+    out = Path(out_dir) if out_dir is not None else default_report_dir()
+    return _build(lambda: run_study(variants, reference, settings, progress, requirement=requirement), out,
+                  date, measured, progress, output)
 
 
-def _finish(study: Study, out: Path, date: datetime, measured, progress: Progress | None,
-            output: FolderOutput) -> ReportResult:
-    """The part, the arm section and the files of ``study``'s report; the PDF's first pages, which need the
-    study only, drawn meanwhile in a second process (:func:`vsu.report.plots.drawing_ahead`)."""
+def _build(study_of, out: Path, date: datetime, measured, progress: Progress | None,
+           output: FolderOutput) -> ReportResult:
+    """The study (``study_of()``), its part and arm section, and the report's files. The PDF is drawn in
+    other processes (:func:`vsu.report.plots.drawing_ahead`): one warms matplotlib up while the study is
+    computed, then draws the pages that need the study only while this one computes the part and the arm
+    section; a second draws the rest while this one writes the tables."""
     from . import plots
 
-    fields = {f.name: getattr(study, f.name) for f in dataclasses.fields(Study)}
-    with plots.drawing_ahead(ReportResult(**fields, out_dir=out, date=date), date) as ahead:
+    with gc_frozen(), plots.drawing_ahead(date) as ahead:
+        study = study_of()
+        fields = {f.name: getattr(study, f.name) for f in dataclasses.fields(Study)}
+        ahead.start(ReportResult(**fields, out_dir=out, date=date))
         rep = ReportResult(**fields, out_dir=out, date=date, part=part_study(study, measured, progress),
                            **arm_section(study, progress))
+        ahead.finish(rep)
         return write_report(rep, progress, output=output, ahead=ahead)
 
 

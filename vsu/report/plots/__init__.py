@@ -15,7 +15,7 @@ import os
 import sys
 import traceback
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
 
@@ -111,23 +111,59 @@ def draw_page(number: int, rep, date: datetime, styles=None):
 
 
 #: pages 1..SPLIT-1 need the study only (so do 12-15; 16-20 need the part, the arm): :func:`drawing_ahead`
-#: draws them in a forked process while this one computes the part and the arm section, then SPLIT.. (by
-#: each page's measured cost the two processes finish about together)
+#: draws them in a forked process while this one computes the part and the arm section, and SPLIT.. in a
+#: third once those are done (by each page's measured cost the two drawing processes finish about together)
 SPLIT = 12
+
+
+def _pdf_pages():
+    """matplotlib's ``PdfPages``; its backend imported with fontTools' subsetter loaded only if used (the
+    standard fonts are never subset, and importing it is a fifth of the backend's import)."""
+    import importlib.util
+
+    name = "fontTools.subset"
+    if name not in sys.modules and (spec := importlib.util.find_spec(name)) is not None and spec.loader:
+        spec.loader = importlib.util.LazyLoader(spec.loader)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+        sys.modules["fontTools"].subset = module
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    return PdfPages
 
 
 def _render(path: Path, rep, date: datetime, numbers, styles) -> None:
     """Pages ``numbers`` into the PDF ``path``."""
-    from matplotlib.backends.backend_pdf import PdfPages
-
     from ... import __version__
 
     metadata = {"Title": PAGE_TITLES[0], "Author": f"vsu {__version__}",
                 "Subject": f"reference design {rep.reference.label}", "Creator": f"vsu {__version__}",
                 "CreationDate": date, "ModDate": date}
-    with pdf_style(), PdfPages(path, metadata=metadata) as pdf:
+    with pdf_style(), _pdf_pages()(path, metadata=metadata) as pdf:
         for number in numbers:
             pdf.savefig(draw_page(number, rep, date, styles))
+
+
+def _warm_up() -> None:
+    """matplotlib imported and its font and layout caches filled (the standard fonts' metrics, the first
+    axes), by drawing a throw-away page into memory: what the first page drawn would pay."""
+    import io
+
+    from matplotlib.lines import Line2D
+
+    with pdf_style(), _pdf_pages()(io.BytesIO()) as pdf:
+        fig = new_page(PAGE_TITLES[0], 1, len(PAGE_TITLES), "warm-up")
+        text_block(fig, ["warm-up 0.1 (yields)"], size=7.2)
+        text_block(fig, ["warm-up 0.1"], family="sans-serif", top=0.5)
+        ax = fig.add_subplot(2, 1, 2)
+        ax.plot([0.0, 1.0], [0.0, 1.0], marker="o")
+        ax.set_xlabel("t_v [N]")
+        ax.set_title("k_v [kN/m]")
+        ax.legend(handles=[Line2D([], [], marker="s", label="eq. (1)")], loc="upper left",
+                  bbox_to_anchor=(1.02, 1.0))
+        fewer_ticks(fig)
+        pdf.savefig(fig)
 
 
 def _parallel() -> bool:
@@ -154,22 +190,50 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
 
 
-def _render_forked(path: Path, rep, date: datetime, numbers, styles) -> int:
-    """:func:`_render` in a forked child process; its pid (the child writes a traceback beside ``path``
-    and exits 1 if it fails; it dies with the parent)."""
-    parent = os.getpid()
+def _draw_when_told(path: Path, date: datetime, numbers, told: int) -> int:
+    """In a drawing child: wait for the word on the pipe ``told``, then draw pages ``numbers`` of the report
+    pickled beside ``path`` into ``path``; 0, or 1 if the pipe was closed with nothing said."""
+    import pickle
+
+    if not os.read(told, 1):
+        return 1
+    rep = pickle.loads(path.with_suffix(".pickle").read_bytes())
+    with gc_frozen():
+        _render(path, rep, date, numbers, variant_styles(rep.comparison))
+    return 0
+
+
+def _forked(parent: int, path: Path, work) -> int:
+    """``work()`` (returning an exit status) in a forked child that dies with ``parent``; its pid. The
+    child writes a traceback beside ``path`` and exits 1 if the work fails."""
     pid = os.fork()
-    if pid == 0:  # the child: draw, write, leave without running the parent's exit handlers
+    if pid == 0:  # the child: leave without running the parent's exit handlers
         status = 1
         try:
             _die_with_parent(parent)
-            _render(path, rep, date, numbers, styles)
-            status = 0
+            status = work()
         except BaseException:  # noqa: BLE001 - reported to the parent through the file
             path.with_suffix(".error").write_text(traceback.format_exc(), encoding="utf-8")
         finally:
             os._exit(status)
     return pid
+
+
+def _render_forked(first: Path, second: Path, date: datetime, told: tuple[int, int]) -> int:
+    """Pages 1..SPLIT-1 into ``first`` and SPLIT.. into ``second``, each of the report pickled beside it
+    and announced on its pipe of ``told``, in two forked processes: a child (its pid returned) warms
+    matplotlib up (:func:`_warm_up`) while the parent computes, forks the second (which dies with it),
+    draws its pages, and exits 0 once both parts are written."""
+
+    def first_part() -> int:
+        with contextlib.suppress(Exception):  # a cache left cold costs time, never the report
+            _warm_up()
+        rest = _forked(os.getpid(), second, lambda: _draw_when_told(second, date, range(SPLIT, len(
+            PAGE_TITLES) + 1), told[1]))
+        status = _draw_when_told(first, date, range(1, SPLIT), told[0])
+        return status or int(os.waitpid(rest, 0)[1] != 0)
+
+    return _forked(os.getpid(), first, first_part)
 
 
 def _stop(pid: int) -> None:
@@ -186,41 +250,87 @@ def _stop(pid: int) -> None:
 
 @dataclass
 class Ahead:
-    """Pages 1..SPLIT-1 drawn ahead (:func:`drawing_ahead`): their PDF, the child drawing it (None: not
-    forked, or already reaped) and the variants' styles."""
+    """The PDF's pages drawn in other processes (:func:`drawing_ahead`): pages 1..SPLIT-1 into
+    :attr:`path`, SPLIT.. beside it (``second.pdf``), by the child :attr:`pid` (None: not forked, failed to
+    start, or already reaped) once told on :attr:`told` (:meth:`start`, :meth:`finish`), and the variants'
+    styles (set by :meth:`start`)."""
 
     path: Path
-    styles: dict
+    styles: dict | None = None
     pid: int | None = None
+    told: list = field(default_factory=list)
+    finished: bool = False
+
+    @property
+    def second(self) -> Path:
+        return self.path.with_name("second.pdf")
+
+    def _tell(self, which: int, rep, path: Path) -> None:
+        """Pickle ``rep`` beside ``path`` and tell the child's pipe ``which``; a report that cannot be
+        pickled stops the child, and :func:`write_pdf` draws every page here (the same bytes)."""
+        import pickle
+
+        if self.pid is None:
+            return
+        try:
+            path.with_suffix(".pickle").write_bytes(pickle.dumps(rep, protocol=pickle.HIGHEST_PROTOCOL))
+        except Exception:  # noqa: BLE001 - an object the study holds pickle cannot take: draw it all here
+            self.close()
+            return
+        os.write(self.told[which], b"1")
+
+    def start(self, rep) -> None:
+        """Hand the study ``rep`` to the child for pages 1..SPLIT-1 (they need nothing else)."""
+        self.styles = variant_styles(rep.comparison)
+        self._tell(0, rep, self.path)
+
+    def finish(self, rep) -> None:
+        """Hand the whole report ``rep`` (its part and arm section computed) to the process drawing SPLIT.."""
+        if self.styles is None:
+            self.start(rep)
+        if not self.finished:
+            self.finished = True
+            self._tell(1, rep, self.second)
+
+    def close(self) -> None:
+        """Stop the drawing processes (the second dies with the first) and close the pipes."""
+        if self.pid is not None:
+            _stop(self.pid)
+            self.pid = None
+        while self.told:
+            os.close(self.told.pop())
 
 
 @contextlib.contextmanager
-def drawing_ahead(rep, date: datetime) -> Iterator[Ahead]:
-    """Start drawing pages 1..SPLIT-1 of ``rep`` (a study: they need nothing else) in a forked process where
-    :func:`_parallel` allows; pass what this yields to :func:`write_pdf`. On leaving (an error, an
-    interrupt), a child still drawing is killed and reaped, and its working folder removed."""
+def drawing_ahead(date: datetime) -> Iterator[Ahead]:
+    """Start a forked process (where :func:`_parallel` allows) that warms matplotlib up while the study is
+    computed, then draws the pages of what :meth:`Ahead.start` and :meth:`Ahead.finish` give it; pass what
+    this yields to :func:`write_pdf`. On leaving (an error, an interrupt), the drawing processes are killed
+    and reaped, and their working folder removed."""
     import tempfile
 
-    import matplotlib.backends.backend_pdf  # noqa: F401 - imported once, before a fork
-
-    styles = variant_styles(rep.comparison)
     with tempfile.TemporaryDirectory(prefix=".vsu-pdf-") as tmp:
-        ahead = Ahead(Path(tmp) / "first.pdf", styles)
+        ahead = Ahead(Path(tmp) / "first.pdf")
         try:
             if _parallel():
                 with gc_frozen(), deferred_signals():  # the child's pid is never lost to an interrupt
-                    ahead.pid = _render_forked(ahead.path, rep, date, range(1, SPLIT), styles)
+                    pipes = [os.pipe(), os.pipe()]
+                    ahead.told = [w for _, w in pipes]
+                    try:
+                        ahead.pid = _render_forked(ahead.path, ahead.second, date, tuple(r for r, _ in pipes))
+                    finally:
+                        for r, _ in pipes:
+                            os.close(r)
             yield ahead
         finally:
-            if ahead.pid is not None:
-                _stop(ahead.pid)
+            ahead.close()
 
 
 def write_pdf(path: str | Path, rep, date: datetime, ahead: Ahead | None = None) -> Path:
     """Write the report's PDF to ``path`` (not atomically: the caller writes into a temporary directory).
 
-    Pages 1..SPLIT-1 are drawn ahead (:func:`drawing_ahead`: in a forked process where :func:`_parallel`
-    allows, while this one draws the rest), each part into a PDF of its own, then joined
+    The pages are drawn in two parts, 1..SPLIT-1 and SPLIT.. (:func:`drawing_ahead`: in forked processes
+    where :func:`_parallel` allows, else here), each into a PDF of its own, then joined
     (:func:`vsu.report.pdfmerge.merge_pdfs`); the bytes are the same either way.
 
     Parameters
@@ -231,31 +341,27 @@ def write_pdf(path: str | Path, rep, date: datetime, ahead: Ahead | None = None)
     date : datetime
         Shown on the title page and stored as the PDF's creation date.
     ahead : Ahead, optional
-        Pages 1..SPLIT-1 already started by :func:`drawing_ahead` (default: started here).
+        The drawing processes started by :func:`drawing_ahead` (default: started here).
 
     Returns
     -------
     Path
     """
-    import tempfile
-
     if ahead is None:
-        with drawing_ahead(rep, date) as ahead:
+        with drawing_ahead(date) as ahead:
             return write_pdf(path, rep, date, ahead)
-    path = Path(path)
-    # the garbage collector leaves the study's objects alone while the figures are drawn (10-20 % of the
-    # PDF's time)
-    with gc_frozen(), tempfile.TemporaryDirectory(prefix=".vsu-pdf-", dir=path.parent) as tmp:
-        second = Path(tmp) / "second.pdf"
-        _render(second, rep, date, range(SPLIT, len(PAGE_TITLES) + 1), ahead.styles)
-        if ahead.pid is None:
+    ahead.finish(rep)
+    if ahead.pid is None:
+        # the garbage collector leaves the study's objects alone while the figures are drawn (10-20 % of
+        # the PDF's time)
+        with gc_frozen():
+            _render(ahead.second, rep, date, range(SPLIT, len(PAGE_TITLES) + 1), ahead.styles)
             _render(ahead.path, rep, date, range(1, SPLIT), ahead.styles)
-        else:
-            status = os.waitpid(ahead.pid, 0)[1]
-            ahead.pid = None
-            if status != 0:
-                error = ahead.path.with_suffix(".error")
-                detail = error.read_text(encoding="utf-8") if error.exists() else f"exit status {status}"
-                raise RuntimeError(f"drawing pages 1..{SPLIT - 1} of the PDF failed:\n{detail}")
-        merge_pdfs([ahead.path, second], path)
-    return path
+    else:
+        status = os.waitpid(ahead.pid, 0)[1]
+        ahead.pid = None
+        if status != 0:
+            errors = [p.with_suffix(".error") for p in (ahead.path, ahead.second)]
+            detail = "\n".join(e.read_text(encoding="utf-8") for e in errors if e.exists())
+            raise RuntimeError(f"drawing the PDF's pages failed:\n{detail or f'exit status {status}'}")
+    return merge_pdfs([ahead.path, ahead.second], Path(path))
