@@ -167,7 +167,7 @@ def chord_fit(arrays, x, dl, dpsi, base):
     tx = np.empty(m)
     ty = np.empty(m)
     for e in range(m):
-        l_n = math.hypot(x[e, 0], x[e, 1])
+        l_n = beam.chord_length(x[e, 0], x[e, 1])
         scale = (l_n + dl[e]) / l_n
         cp, sp = math.cos(dpsi[e]), math.sin(dpsi[e])
         tx[e] = scale * (cp * x[e, 0] - sp * x[e, 1]) - x[e, 0]
@@ -209,7 +209,7 @@ def corotational(arrays, x, d, min_rotation):
     for e in range(m):
         d0 = d[elem_dofs[e, 3]] - d[elem_dofs[e, 0]]
         d1 = d[elem_dofs[e, 4]] - d[elem_dofs[e, 1]]
-        l_n = math.hypot(x[e, 0], x[e, 1])
+        l_n = beam.chord_length(x[e, 0], x[e, 1])
         c, s = x[e, 0] / l_n, x[e, 1] / l_n
         dl[e] = c * d0 + s * d1
         dpsi[e] = (c * d1 - s * d0) / l_n

@@ -19,9 +19,10 @@ import math
 
 import numpy as np
 
-from .._jit import jit
+from .._jit import inline, jit
 
 __all__ = [
+    "chord_length",
     "element_update",
     "element_force",
     "expand_tangent",
@@ -33,6 +34,13 @@ __all__ = [
     "internal_force_and_tangent",
 ]
 
+@inline
+def chord_length(x0, x1):
+    """``sqrt(x0^2 + x1^2)``: a chord's length (``math.hypot`` also guards against overflow and underflow,
+    which the lengths of a frame never come near, at twice the cost of the whole element update)."""
+    return math.sqrt(x0 * x0 + x1 * x1)
+
+
 @jit
 def element_update(xp0, xp1, ulp, psip, t1p, t2p, d0, d1, dth1, dth2):
     """One element's state after an increment: chord ``(xp0, xp1)``, stretch, chord rotation and local end
@@ -40,8 +48,8 @@ def element_update(xp0, xp1, ulp, psip, t1p, t2p, d0, d1, dth1, dth2):
     rotations. Returns ``(x0, x1, u_l, psi, theta_1l, theta_2l)``."""
     x0 = xp0 + d0
     x1 = xp1 + d1
-    l_prev = math.hypot(xp0, xp1)
-    l_n = math.hypot(x0, x1)
+    l_prev = chord_length(xp0, xp1)
+    l_n = chord_length(x0, x1)
     # l^2 - l_prev^2 = 2 x_prev . d + d . d  (no cancellation of nearly equal lengths)
     dl2 = 2.0 * (xp0 * d0 + xp1 * d1) + d0 * d0 + d1 * d1
     ul = ulp + dl2 / (l_n + l_prev)
@@ -69,7 +77,7 @@ def element_force(l0, ea, ei, x0, x1, ul, t1, t2, f, kc, tangent):
 
     (rows and columns grouped as (u1, v1), theta1, (u2, v2), theta2), evaluated in the same order of
     operations as the entry-by-entry expansion, and ``kc = (P00, P01, P11, T0, T1, kb)``."""
-    l_n = math.hypot(x0, x1)
+    l_n = chord_length(x0, x1)
     c = x0 / l_n
     s = x1 / l_n
     kb = ei / l0

@@ -17,12 +17,11 @@ some part of the frame) extrapolate the displacements themselves.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .._jit import inline, jit
 from ..assembly import chord_fit
+from ..elements import corotational_beam as beam
 
 __all__ = ["MAX_POINTS", "MAX_RATIO", "first_point", "predict", "push", "rates_into"]
 
@@ -41,7 +40,7 @@ def rates_into(arrays, x, ul, psi, u, t, f, df):
     for e in range(m):
         d0 = t[elem_dofs[e, 3]] - t[elem_dofs[e, 0]]
         d1 = t[elem_dofs[e, 4]] - t[elem_dofs[e, 1]]
-        l_n = math.hypot(x[e, 0], x[e, 1])
+        l_n = beam.chord_length(x[e, 0], x[e, 1])
         c, s = x[e, 0] / l_n, x[e, 1] / l_n
         f[e] = ul[e]
         f[m + e] = psi[e]
