@@ -16,10 +16,10 @@ import numpy as np
 from fem._jit import jit
 from fem.banded import CHOLESKY, LU, cholesky_rows_factor_into, cholesky_solve_into, factor_into, solve_into
 from fem.refine import refined_solve_into, row_band_matvec
-from fem.solvers.newton import FIXED_LOAD, Control, Iterate, Loading, newton_core
+from fem.solvers.newton import FIXED_LOAD, Control, Loading, newton_core
 
 __all__ = ["StripArrays", "StripWork", "BeamLoads", "strip_moment", "fixed_point", "curvatures",
-           "tangent_elongation", "beam_newton", "width_nodes", "FP_CONVERGED", "FP_BEAM_FAILED",
+           "tangent_elongation", "beam_newton", "FP_CONVERGED", "FP_BEAM_FAILED",
            "FP_STRIP_SINGULAR", "FP_NO_FIXED_POINT"]
 
 #: outcomes of :func:`fixed_point`
@@ -382,48 +382,3 @@ def tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F_ref, elong, strip, 
             return d, j, FP_CONVERGED
     return d, max_apply, FP_NO_FIXED_POINT
 
-
-@jit
-def _dot(a, b):
-    s = 0.0
-    for i in range(a.shape[0]):
-        s += a[i] * b[i]
-    return s
-
-
-@jit
-def width_nodes(arrays, bl, sa, sw, gauss_el, loads, F_ref, plain, work, elong, elong_eq, fp, tangent, out):
-    """At each tension ``loads[i]`` from the plane-strain state ``plain`` (an :class:`Iterate` of stacked
-    arrays, (nodes, ...) each, and the local forces (nodes, m, 3)): the plain beam's d delta / dt, the fixed
-    point with the strip (:func:`fixed_point` with ``fp = (tol, max_iter, inner)``, a fresh strip factor)
-    and the coupled d delta / dt (:func:`tangent_elongation`, ``tangent = (tol, max_apply)``), into ``out``
-    (nodes, 4): (delta, delta with the strip, their tangents). ``bl.F_t`` is overwritten. Returns
-    (outcome, the node it failed at or -1, the fixed points' iterations)."""
-    pu, px, pul, ppsi, pthl, pq = plain
-    m = bl.EI.shape[0]
-    dm, zero = np.empty(m), np.zeros(m)
-    its = 0
-    for i in range(loads.shape[0]):
-        for j in range(F_ref.shape[0]):
-            bl.F_t[j] = loads[i] * F_ref[j]
-        it = Iterate(pu[i].copy(), px[i].copy(), pul[i].copy(), ppsi[i].copy(), pthl[i].copy())
-        out[i, 0] = _dot(elong, it.u)
-        beam_newton(arrays, bl, zero, it, work, 0)  # the plane-strain tangent at the plain state
-        out[i, 2], _, outcome = tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F_ref, elong_eq, False,
-                                                   tangent[0], tangent[1])
-        if outcome != FP_CONVERGED:
-            return outcome, i, its
-        work.q[:] = pq[i]
-        dm[:] = np.nan
-        sw.state[0] = 0  # a new load: factorised at its start (refining the last load's factor stalls)
-        sw.state[2] = 0
-        outcome, k = fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, fp[0], fp[1], fp[2])
-        its += k
-        if outcome != FP_CONVERGED:
-            return outcome, i, its
-        out[i, 1] = _dot(elong, it.u)
-        out[i, 3], _, outcome = tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F_ref, elong_eq, True,
-                                                   tangent[0], tangent[1])
-        if outcome != FP_CONVERGED:
-            return outcome, i, its
-    return FP_CONVERGED, -1, its

@@ -31,8 +31,9 @@ from .strip_kernels import (
     FP_NO_FIXED_POINT,
     FP_STRIP_SINGULAR,
     BeamLoads,
+    beam_newton,
     fixed_point,
-    width_nodes,
+    tangent_elongation,
 )
 
 __all__ = ["ashwell_phi", "ashwell_lambda", "searle_beta", "PlateStrip", "geometric_validity",
@@ -184,6 +185,7 @@ class _Beam:
         self.elongation = mesh.elongations(np.eye(n).reshape(n, -1, 3))
         self.elongation_eq = np.ascontiguousarray(self.elongation[asm.dof_of_eq])
         self.F_ref = np.ascontiguousarray(system.F_ref_eq, dtype=float)
+        self.zero = np.zeros(el.shape[0])
         U, W, L, piv = factor_workspace(asm.n_eq, asm.bandwidth)
         tol = _TOLERANCES
         #: Newton solves and residual evaluations of the fixed points
@@ -279,23 +281,45 @@ def width_ratios(design, mesh, loads, tolerance: float = DEFAULT_TOLERANCE):
         if beam.system.has_prescribed:  # pragma: no cover - the quarter model is load-driven
             raise AnalysisError("width model: a quarter beam with prescribed displacements")
         plain = beam.plain(force)
-        stacked = (np.stack([np.asarray(s.u, float).reshape(-1) for s in plain]),
-                   *(np.stack([np.asarray(getattr(s, f), float) for s in plain])
-                     for f in ("chord", "stretch", "psi", "theta_local", "q")))
-        outcome, at, its = width_nodes(beam.system.asm.arrays, beam.loads(0.0), strip.arrays, strip.work,
-                                       gauss_el, force, beam.F_ref, stacked,
-                                       beam.work, beam.elongation, beam.elongation_eq,
-                                       (tolerance, MAX_ITERATIONS, INNER_CORRECTIONS),
-                                       (TANGENT_RTOL, TANGENT_MAX), out)
+        its = 0
+        for i, t in enumerate(force):
+            outcome, n = _node(beam, strip, gauss_el, t, plain[i], tolerance, out[i])
+            its += n
+            if outcome != FP_CONVERGED:
+                _failed(design, outcome, t, strip)
     except FemError as exc:
         raise AnalysisError(f"{design.name}: width model: FE solve failed: {exc}") from exc
-    if outcome != FP_CONVERGED:
-        _failed(design, outcome, force[at], strip)
     d0, dw, k0, kw = out.T
     kr = k0 / kw
     dr = np.where(force > 0, dw / np.where(force > 0, d0, 1.0), kw / k0)
     beta = np.array([np.max(searle_beta(design.geometry.width_m, h, beam.read(s)[1])) for s in plain])
     return kr, dr, beta, int(its)
+
+
+def _node(beam, strip, gauss_el, t, state, tolerance, out):
+    """At tension t from the plane-strain ``state``: (delta, delta with the strip, their tangents d delta /
+    dt) into ``out``; returns (outcome, the fixed point's iterations). A compiled call each (one compiled
+    call for all nodes would recompile the fixed point inside it: some 20 s more once per environment)."""
+    arrays, bl, sa, sw, work = beam.system.asm.arrays, beam.loads(t), strip.arrays, strip.work, beam.work
+    F, e = beam.F_ref, beam.elongation_eq
+    it = _iterate(state)
+    out[0] = beam.elongation @ it.u
+    beam_newton(arrays, bl, beam.zero, it, work, 0)  # the plane-strain tangent at the plain state
+    out[2], _, outcome = tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F, e, False, TANGENT_RTOL,
+                                            TANGENT_MAX)
+    if outcome != FP_CONVERGED:
+        return outcome, 0
+    work.q[:] = state.q
+    strip.reset()  # a new load: factorised at its start (refining the last load's factor stalls)
+    dm = np.full(beam.EI.size, np.nan)
+    outcome, its = fixed_point(arrays, bl, sa, sw, gauss_el, it, work, dm, tolerance, MAX_ITERATIONS,
+                               INNER_CORRECTIONS)
+    if outcome != FP_CONVERGED:
+        return outcome, its
+    out[1] = beam.elongation @ it.u
+    out[3], _, outcome = tangent_elongation(arrays, bl, sa, sw, gauss_el, work, F, e, True, TANGENT_RTOL,
+                                            TANGENT_MAX)
+    return outcome, its
 
 
 def _failed(design, outcome, t, strip):
