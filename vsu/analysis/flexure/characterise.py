@@ -112,7 +112,8 @@ class _Path:
 
 
 def _solve_path(design: Design, mesh: TopologyMesh, loads: tuple[float, ...], t_max: float, dense_points: int,
-                progress: Callable[[float], None] | None, width: bool | tuple = False) -> _Path:
+                progress: Callable[[float], None] | None, width: bool | tuple = False,
+                curve: bool = True) -> _Path:
     """Solve the load levels of one mesh and read the report loads and the dense curve off them.
 
     The solved levels are the report loads and :func:`vsu.analysis.flexure.levels.base_levels` (or the dense
@@ -121,7 +122,9 @@ def _solve_path(design: Design, mesh: TopologyMesh, loads: tuple[float, ...], t_
     does not depend on how the report loads are spaced: delta by quintic Hermite interpolation (value,
     slope 1/k_v, curvature -k_v'/k_v^2), k_v and the element forces by cubic splines (the peak stress is
     then taken at every dense point from the interpolated forces). ``width``: True solves the width
-    model's ratios on this mesh, a (k ratios, delta ratios) pair at every level applies those.
+    model's ratios on this mesh, a (k ratios, delta ratios) pair at every level applies those. Without
+    ``curve`` only the report loads' k, delta and stress (an extrapolation's error-estimate mesh): the dense
+    curve, the stored energy and the shapes are None.
     """
     grids = load_grids(loads, t_max, dense_points)
     levels = grids.levels
@@ -140,6 +143,24 @@ def _solve_path(design: Design, mesh: TopologyMesh, loads: tuple[float, ...], t_
     N, M1, M2 = (np.ascontiguousarray(q_all[:, :, i]) for i in range(3))
     stress_el = mesh.peak_stress(N, M1, M2)  # (levels, m)
     s_all = stress_el.max(axis=1)
+    dense_d = dense_k = dense_s = shapes = None
+    energy = math.nan
+    if curve:
+        dense_d, dense_k, dense_s, energy = _dense_curve(grids, mesh, d_all, k_all, s_all, N, M1, M2)
+        shapes = mesh.model.nodes[None, :, :] + u_all[idx, :, :2]
+    solver = {"increments": int(res.increments), "iterations": int(res.iterations.sum()),
+              "cuts": int(res.cuts), "levels": int(levels.size), "seconds": round(seconds, 6),
+              "all_stable": bool(all(s.stable for s in res.states))}
+    if log.isEnabledFor(logging.INFO):
+        log.info("%s: %d levels, %d increments, %d iterations in %.1f ms", design.name, levels.size,
+                 res.increments, res.iterations.sum(), from_si(seconds, "ms"))
+    return _Path(mesh, k_all[idx], d_all[idx], s_all[idx], stress_el[idx], shapes, dense_d, dense_k, dense_s,
+                 float(k_all[0]), energy, solver, wd, ratios)
+
+
+def _dense_curve(grids, mesh: TopologyMesh, d_all, k_all, s_all, N, M1, M2):
+    """The dense curve's (delta, k_v, peak stress) and the energy stored at t_max, from the solved levels
+    (see :func:`_solve_path`)."""
     nodes_d, nodes_k = d_all[grids.nodes], k_all[grids.nodes]
     k_slope = grids.S @ nodes_k  # the not-a-knot cubic spline of k_v: its slopes at the nodes
     curvature = -k_slope / nodes_k**2
@@ -161,16 +182,9 @@ def _solve_path(design: Design, mesh: TopologyMesh, loads: tuple[float, ...], t_
     # energy stored at t_max: integral of t d(delta) = t_max delta(t_max) - integral of delta dt, on the
     # quintic interpolant of delta
     w0, w1, w2 = grids.w
-    energy = float(levels[grids.nodes[-1]] * nodes_d[-1] - (w0 @ nodes_d + w1 @ inv_k + w2 @ curvature))
-    shapes = mesh.model.nodes[None, :, :] + u_all[idx, :, :2]
-    solver = {"increments": int(res.increments), "iterations": int(res.iterations.sum()),
-              "cuts": int(res.cuts), "levels": int(levels.size), "seconds": round(seconds, 6),
-              "all_stable": bool(all(s.stable for s in res.states))}
-    if log.isEnabledFor(logging.INFO):
-        log.info("%s: %d levels, %d increments, %d iterations in %.1f ms", design.name, levels.size,
-                 res.increments, res.iterations.sum(), from_si(seconds, "ms"))
-    return _Path(mesh, k_all[idx], d_all[idx], s_all[idx], stress_el[idx], shapes, dense_d, dense_k, dense_s,
-                 float(k_all[0]), energy, solver, wd, ratios)
+    t_end = grids.levels[grids.nodes[-1]]
+    energy = float(t_end * nodes_d[-1] - (w0 @ nodes_d + w1 @ inv_k + w2 @ curvature))
+    return dense_d, dense_k, dense_s, energy
 
 
 def _solve_levels(design: Design, mesh: TopologyMesh, levels, t_max: float, progress):
@@ -261,8 +275,10 @@ def _solve_meshes(design, loads, t_max, elements_per_side, model, dense_points, 
         stations.append(bisect_stations(stations[-1]))
     fine = _solve_path(design, build_mesh(design, kind=model, stations=stations[-1]), loads, t_max,
                        dense_points, progress, width)
+    # (the error estimate's mesh, when there are three, gives only the report loads' k, delta and stress)
     others = [_solve_path(design, build_mesh(design, kind=model, stations=s), loads, t_max, dense_points,
-                          progress, fine.ratios if width else False) for s in stations[:-1]]
+                          progress, fine.ratios if width else False, curve=i == len(stations) - 2)
+              for i, s in enumerate(stations[:-1])]
     return _extrapolated([*others, fine])
 
 
