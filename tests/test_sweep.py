@@ -10,7 +10,8 @@ from cli_helpers import completed
 
 from vsu.analysis.flexure.characterise import characterise
 from vsu.analysis.flexure.law import paper_law
-from vsu.analysis.studies.executor import open_executor
+from vsu.analysis.studies import executor as executor_module
+from vsu.analysis.studies.executor import chunk_bounds, open_executor
 from vsu.analysis.studies.metrics import variant_metrics
 from vsu.analysis.studies.parameters import apply_parameters
 from vsu.analysis.studies.pareto import pareto_front
@@ -51,7 +52,8 @@ def test_samples_are_seeded_and_within_bounds(spec):
                                         ({"sample": "random"}, "sample"), ({"counts": 3}, "counts"),
                                         ({"width_model": "plate"}, "width_model"),
                                         ({"extrapolate": "yes"}, "extrapolate"),
-                                        ({"elements_per_side": 7, "extrapolate": True}, "elements_per_side")])
+                                        ({"elements_per_side": 7, "extrapolate": True}, "elements_per_side"),
+                                        ({"elements_per_side": 6, "extrapolate": True}, "elements_per_side")])
 def test_bad_specs_name_the_key(bad, field):
     with pytest.raises(InputError) as info:
         sweep_spec_from_dict({**SPEC, **bad})
@@ -238,6 +240,16 @@ def test_failing_designs_are_rows_with_status_and_reason(tmp_path):
         assert (r["status"] == "ok") == (r["reason"] == "")
         if r["status"] not in ("ok", "yield"):
             assert r["range"] == ""
+
+
+def test_guided_chunks_cover_every_item_once_and_shrink_to_one():
+    for n, w in ((1024, 2), (6, 2), (100, 1), (1, 4)):
+        chunks = list(chunk_bounds(n, w, None))
+        assert [a for a, _ in chunks] == [0, *(b for _, b in chunks[:-1])] and chunks[-1][1] == n
+        sizes = [b - a for a, b in chunks]
+        assert sizes == sorted(sizes, reverse=True) and sizes[-1] == 1
+        assert max(sizes) <= executor_module.MAX_CHUNK
+    assert [b - a for a, b in chunk_bounds(10, 2, 4)] == [4, 4, 2]
 
 
 def test_pareto_front():

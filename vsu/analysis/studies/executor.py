@@ -2,7 +2,8 @@
 ``concurrent.futures.Executor``.
 
 * local processes on all cores by default (``ProcessPoolExecutor``), in chunks so that the per-task overhead
-  (pickling, one round trip) is small beside the work;
+  (pickling, one round trip) is small beside the work, the chunks shrinking towards the end so that no
+  worker idles long while the last one finishes (guided scheduling);
 * in this process (``workers=1``), for debugging and tiny jobs;
 * a Dask distributed cluster: an existing scheduler (``dask_scheduler="tcp://host:8786"``) or a local one
   started for the job (``dask_local=N`` workers); ``pip install "vsu[dask]"``. This is how a sweep too big
@@ -27,8 +28,9 @@ from dataclasses import dataclass
 from ...errors import AnalysisError, InputError
 from ...interrupts import checkpoint, deferred_signals, worker_init
 
-__all__ = ["SerialExecutor", "ExecutorInfo", "open_executor", "map_chunks", "chunk_size", "default_workers",
-           "capped_workers", "check_dask_address", "MAX_WORKERS_PER_CORE", "DASK_TIMEOUT_S"]
+__all__ = ["SerialExecutor", "ExecutorInfo", "open_executor", "map_chunks", "chunk_size", "chunk_bounds",
+           "default_workers", "capped_workers", "check_dask_address", "MAX_WORKERS_PER_CORE",
+           "DASK_TIMEOUT_S"]
 
 log = logging.getLogger(__name__)
 
@@ -36,6 +38,8 @@ log = logging.getLogger(__name__)
 IN_FLIGHT_PER_WORKER = 4
 #: most items in one chunk
 MAX_CHUNK = 64
+#: guided scheduling: each chunk is about the items left / (this x workers)
+GUIDED_SHARE = 4
 
 
 def default_workers() -> int:
@@ -245,29 +249,38 @@ def open_executor(workers: int | None = None, *, dask_scheduler: str | None = No
 
 
 def chunk_size(n_items: int, workers: int) -> int:
-    """Items per task: about eight tasks per worker, at most :data:`MAX_CHUNK` items."""
-    return max(1, min(MAX_CHUNK, math.ceil(n_items / max(1, 8 * workers))))
+    """Items of the next task when ``n_items`` are left (guided scheduling): about 1 / :data:`GUIDED_SHARE`
+    of each worker's share, at most :data:`MAX_CHUNK`, at least 1; the chunks shrink towards the end."""
+    return max(1, min(MAX_CHUNK, math.ceil(n_items / max(1, GUIDED_SHARE * workers))))
+
+
+def chunk_bounds(n: int, workers: int, size: int | None) -> Iterator[tuple[int, int]]:
+    """(start, stop) of every chunk of ``n`` items: ``size`` each, or guided (:func:`chunk_size`)."""
+    start = 0
+    while start < n:
+        stop = min(n, start + (chunk_size(n - start, workers) if size is None else max(1, int(size))))
+        yield start, stop
+        start = stop
 
 
 def map_chunks(info: ExecutorInfo, fn: Callable, items: Sequence, *args, size: int | None = None
                ) -> Iterator[tuple[int, object]]:
-    """Run ``fn(chunk, *args)`` (which returns one result per item of ``chunk``) over ``items`` in chunks;
-    yield ``(index in items, result)`` as chunks complete (completion order, not input order).
+    """Run ``fn(chunk, *args)`` (which returns one result per item of ``chunk``) over ``items`` in chunks
+    (``size`` items each, default guided: :func:`chunk_size`); yield ``(index in items, result)`` as chunks
+    complete (completion order, not input order).
 
     At most :data:`IN_FLIGHT_PER_WORKER` chunks per worker are submitted at a time. An exception raised
     by ``fn`` propagates (the remaining chunks are cancelled).
     """
-    n = len(items)
-    size = chunk_size(n, info.workers) if size is None else max(1, int(size))
-    starts = iter(range(0, n, size))
+    chunks = chunk_bounds(len(items), info.workers, size)
     pending: dict[cf.Future, int] = {}
     window = max(1, IN_FLIGHT_PER_WORKER * info.workers)
 
     def submit_next() -> bool:
-        start = next(starts, None)
-        if start is None:
+        chunk = next(chunks, None)
+        if chunk is None:
             return False
-        pending[info.executor.submit(fn, list(items[start:start + size]), *args)] = start
+        pending[info.executor.submit(fn, list(items[chunk[0]:chunk[1]]), *args)] = chunk[0]
         return True
 
     for _ in range(window):

@@ -38,7 +38,7 @@ from .pareto import pareto_front
 
 __all__ = ["SAMPLES", "STATUSES", "OBJECTIVES", "SweepSpec", "SweepPoint", "SweepRun", "load_sweep_spec",
            "sweep_spec_from_dict", "sample_values", "point_keys", "evaluate_designs", "run_sweep", "front",
-           "MAX_DESIGNS"]
+           "MAX_DESIGNS", "MIN_EXTRAPOLATED_ELEMENTS"]
 
 #: sample kinds
 SAMPLES = ("grid", "lhs", "sobol")
@@ -56,6 +56,8 @@ STATUSES = {
 OBJECTIVES = {"range": True, "linearity_max_deviation": False, "min_safety_factor": True, "mass_kg": False}
 #: most designs in one sweep
 MAX_DESIGNS = 10_000_000
+#: fewest elements per side Richardson extrapolation takes (two nested meshes; 4 and 6 give one)
+MIN_EXTRAPOLATED_ELEMENTS = 8
 _SPEC_KEYS = ("base", "sample", "count", "levels", "seed", "elements_per_side", "model", "extrapolate",
               "width_model", "loads_N", "min_safety_factor", "parameters", "name", "description")
 
@@ -181,8 +183,9 @@ def sweep_spec_from_dict(d: Mapping, source: str = "", base_dir: str | os.PathLi
     extrapolate = d.get("extrapolate")
     if extrapolate is not None and not isinstance(extrapolate, bool):
         raise InputError("extrapolate", extrapolate, "true or false", source=src)
-    if extrapolate and n is not None and (n % 2 or n < 4):
-        raise InputError("elements_per_side", n, "an even number >= 4 with extrapolate = true", source=src)
+    if extrapolate and n is not None and (n % 2 or n < MIN_EXTRAPOLATED_ELEMENTS):
+        raise InputError("elements_per_side", n, f"an even number >= {MIN_EXTRAPOLATED_ELEMENTS} with "
+                         "extrapolate = true", source=src)
     width_model = d.get("width_model")
     if width_model is not None and width_model not in WIDTH_MODELS:
         raise InputError("width_model", width_model, "one of " + ", ".join(WIDTH_MODELS), source=src)

@@ -34,6 +34,7 @@ from ...paper import PAPER_LOADS_N
 from ..flexure.characterise import characterise, check_loads
 from .executor import ExecutorInfo, map_chunks, open_executor
 from .parameters import apply_parameters, check_parameter_keys, parameter_value
+from .sweep import MIN_EXTRAPOLATED_ELEMENTS
 
 __all__ = ["DETAILS", "DISTRIBUTIONS",
            "Tolerance", "Spread", "Sensitivity", "MonteCarloResult", "ToleranceResult",
@@ -333,6 +334,10 @@ def tolerance_study(design: Design, tolerances: Sequence[Tolerance], *, samples:
         raise InputError("sigma", [], "at least one toleranced parameter (KEY=SIGMA)")
     keys = tuple(t.key for t in tolerances)
     check_parameter_keys(design, keys)
+    if extrapolate and elements_per_side is not None and elements_per_side < MIN_EXTRAPOLATED_ELEMENTS:
+        raise InputError("elements_per_side", elements_per_side,
+                         f"an even number >= {MIN_EXTRAPOLATED_ELEMENTS} with extrapolation (two nested "
+                         "meshes)")
     loads = check_loads(PAPER_LOADS_N if loads_N is None else loads_N)
     nominal = [parameter_value(design, k) for k in keys]
     geom = None
