@@ -145,9 +145,16 @@ def _render(path: Path, rep, date: datetime, numbers, styles) -> None:
             pdf.savefig(draw_page(number, rep, date, styles))
 
 
+#: (family, weight, sizes [pt]) of the fixed font sizes the pages set besides matplotlib's defaults: the
+#: font manager looks a font up anew for each size (a few ms each), so :func:`_warm_up` does it ahead
+_WARM_FONTS = (("sans-serif", "normal", (6.0, 6.2, 6.5, 6.6, 6.8, 8.0, 9.0)),
+               ("sans-serif", "bold", (6.6, 6.8, 9.0, 10.0)), ("monospace", "normal", (7.0, 7.4, 8.0)))
+
+
 def _warm_up() -> None:
     """matplotlib imported and its font and layout caches filled (the standard fonts' metrics, the first
-    axes), by drawing a throw-away page into memory: what the first page drawn would pay."""
+    axes, the sizes of :data:`_WARM_FONTS`), by drawing a throw-away page into memory: what the first
+    pages drawn would pay."""
     import io
 
     from matplotlib.lines import Line2D
@@ -156,6 +163,9 @@ def _warm_up() -> None:
         fig = new_page(PAGE_TITLES[0], 1, len(PAGE_TITLES), "warm-up")
         text_block(fig, ["warm-up 0.1 (yields)"], size=7.2)
         text_block(fig, ["warm-up 0.1"], family="sans-serif", top=0.5)
+        for family, weight, sizes in _WARM_FONTS:
+            for size in sizes:
+                fig.text(0.5, 0.5, "warm-up", family=family, fontweight=weight, fontsize=size)
         ax = fig.add_subplot(2, 1, 2)
         ax.plot([0.0, 1.0], [0.0, 1.0], marker="o")
         ax.set_xlabel("t_v [N]")
