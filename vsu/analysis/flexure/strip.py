@@ -156,6 +156,30 @@ def _across(width_m: float, poisson_ratio: float, n_y: int, reduced: bool) -> tu
     return out
 
 
+@functools.lru_cache(maxsize=16)
+def _layout(width_m: float, poisson_ratio: float, n_y: int, reduced: bool, nxf: int) -> tuple:
+    """The strip's band layout for ``nxf`` x DOFs and the transverse shapes of :func:`_across`: the x DOF
+    pairs (i, k <= i + 3) that couple, which entries of their blocks lie in the upper band and where in the
+    band's storage, and the map from the pairs' kappa^2 weights to the band (each pair's block my0), as a
+    matrix and as CSR arrays (independent of the thickness, the length and E: cached)."""
+    my0 = _across(width_m, poisson_ratio, n_y, reduced)[4]
+    ny = my0.shape[0]
+    n, u = nxf * ny, 4 * ny - 1
+    pi, pk = np.array([(i, k) for i in range(nxf) for k in range(i, min(i + 4, nxf))]).T
+    rr, cc = np.meshgrid(np.arange(ny), np.arange(ny), indexing="ij")
+    r, c = pi[:, None, None] * ny + rr[None], pk[:, None, None] * ny + cc[None]
+    keep = r <= c
+    flat = ((u + r - c) * n + c)[keep]
+    kept = np.broadcast_to(my0[None], r.shape)[keep]
+    pair_of = np.broadcast_to(np.arange(pi.size)[:, None, None], r.shape)[keep]
+    row_flat = (c * (u + 1) + u + r - c)[keep]  # A[r, c] in the row-wise band (n, u + 1)
+    band_map = csr_matrix((kept, (row_flat, pair_of)), shape=(n * (u + 1), pi.size))
+    out = (pi, pk, keep, flat, band_map, _csr(band_map))
+    for a in (*out[:4], *out[5]):
+        a.setflags(write=False)
+    return out
+
+
 class PlateStrip:
     """One side's anticlastic deflection w(x, y) as a Kirchhoff plate strip, clamped in the solid corners.
 
@@ -192,11 +216,8 @@ class PlateStrip:
         self.ny = ny = my0.shape[0]
         self.n = xf.size * ny
         self.u = 4 * ny - 1  # upper bandwidth: x DOFs couple within 3 neighbours
-        pi, pk = np.array([(i, k) for i in range(xf.size) for k in range(i, min(i + 4, xf.size))]).T
-        rr, cc = np.meshgrid(np.arange(ny), np.arange(ny), indexing="ij")
-        r, c = pi[:, None, None] * ny + rr[None], pk[:, None, None] * ny + cc[None]
-        self._keep = r <= c
-        self._flat = ((self.u + r - c) * self.n + c)[self._keep]
+        pi, pk, self._keep, self._flat, band_map, band_map_csr = _layout(
+            float(width_m), float(poisson_ratio), int(n_y), bool(reduced), int(xf.size))
         self._pi, self._pk = pi, pk
         blocks = (ax2[pi, pk][:, None, None] * my0 + ax0[pi, pk][:, None, None] * my2
                   + nu * (cx20[pi, pk][:, None, None] * cy20.T + cx20[pk, pi][:, None, None] * cy20)
@@ -209,14 +230,13 @@ class PlateStrip:
         self.Xv = X.values(xv)[:, xf]
         self.h_eval = thickness(xv)
         # what delta_moment needs, as matrices: the kappa^2 term's x-pairs and the load from the Gauss points
+        # (each Gauss point lies in one element, whose 4 DOFs differ: one product per pair and point)
         g = np.arange(X.w.size)
-        pg = np.zeros((X.n_dof, X.n_dof, g.size))
-        np.add.at(pg, (X.dof[:, :, None], X.dof[:, None, :], g[:, None, None]),
-                  X.w[:, None, None] * X.N[:, :, None] * X.N[:, None, :])
-        self._pair_gauss = pg[xf[pi], xf[pk]]
-        lg = np.zeros((X.n_dof, g.size))
-        np.add.at(lg, (X.dof, g[:, None]), X.w[:, None] * X.N)
-        self._load_gauss = lg[xf]
+        basis = np.zeros((g.size, X.n_dof))
+        basis[g[:, None], X.dof] = X.N
+        weighted = X.w[:, None] * basis
+        self._pair_gauss = (weighted[:, xf[pi]] * basis[:, xf[pk]]).T
+        self._load_gauss = weighted[:, xf].T
         wy = np.zeros((ny, Y.n_dof))
         wy[:, yf] = T.T
         self._m0 = wy @ self.my0_full @ wy.T
@@ -225,13 +245,10 @@ class PlateStrip:
         # what delta_moment computes, as maps: the kappa^2 pair weights, the band they add (each pair's block
         # my0 at its place in the band), the Poisson load from D kappa at the Gauss points
         self._pair_weight = self._pair_gauss * (self.E * self.h_gauss)[None, :]
-        kept = np.broadcast_to(my0[None], blocks.shape)[self._keep]
-        pair_of = np.broadcast_to(np.arange(pi.size)[:, None, None], blocks.shape)[self._keep]
-        row_flat = (c * (self.u + 1) + self.u + r - c)[self._keep]  # A[r, c] in the row-wise band (n, u + 1)
-        self._band_map = csr_matrix((kept, (row_flat, pair_of)), shape=(self.n * (self.u + 1), pi.size))
+        self._band_map = band_map
         self._rows0 = np.ascontiguousarray(self.band0.T).ravel()
         self._poisson_load = self._load_gauss * (self.nu * self.D_gauss)[None, :]
-        self.arrays = StripArrays(*_csr(self._pair_weight), *_csr(self._band_map), self._rows0,
+        self.arrays = StripArrays(*_csr(self._pair_weight), *band_map_csr, self._rows0,
                                   *_csr(self._poisson_load), np.ascontiguousarray(self.fy), *_csr(self.Xv),
                                   np.ascontiguousarray(self._m0), np.ascontiguousarray(self._edge),
                                   -self._D_eval * self.nu, self.E * self.h_eval, pi.astype(np.int64),
