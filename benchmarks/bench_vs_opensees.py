@@ -162,7 +162,7 @@ def main() -> None:
     rows, peers, solved = [], {}, {}
     for n in sizes:
         mesh = build_mesh(design, n)
-        reps = args.repeat or (15 if n <= 128 else 5 if n <= 1024 else 3)
+        reps = args.repeat or (15 if n <= 128 else 9 if n <= 1024 else 3)
         note = ""
         with _quiet_stderr():  # warm-up (compiles or loads our kernels' cache; imports OpenSees)
             k_ours, corrections = ours_solver(mesh)
@@ -191,7 +191,7 @@ def main() -> None:
         dk = float(np.abs(k_ours / k_peer - 1).max())
         dkc = float(np.abs(k_char / k_peer - 1).max())
         cpu = (statistics.median(c_solver) * 1e3, statistics.median(c_peer) * 1e3)
-        rows.append((n, med["s"], med["p"], med["c"], dk, dkc, corrections, note))
+        rows.append((n, med["s"], med["p"], med["c"], dk, dkc, corrections, note, *cpu))
         peers[n] = (k_peer, med["p"], cpu[1])
         solved[n] = k_ours
         print(f"  {n:5d} elements per side: solver {med['s']:8.2f} ms, peer {med['p']:8.2f} ms "
@@ -199,19 +199,21 @@ def main() -> None:
               f"characterise {med['c']:8.2f} ms (x{med['p'] / med['c']:5.2f}); max |dk/k| {dk:.1e}; {note}; "
               f"load {os.getloadavg()[0]:.2f}", flush=True)
     print()
-    print(f"{'n/side':>6} {'solver ms':>10} {'peer ms':>9} {'peer/solver':>11} {'charact. ms':>11} "
-          f"{'peer/char.':>10} {'|dk/k| solver':>13} {'|dk/k| char.':>12} {'corr/level':>10}")
-    for n, s, p, c, dk, dkc, corr, note in rows:
-        print(f"{n:6d} {s:10.2f} {p:9.2f} {p / s:11.1f} {c:11.2f} {p / c:10.2f} {dk:13.1e} {dkc:12.1e} "
-              f"{corr / len(LOADS):10.2f}{'  *' if note else ''}")
+    print(f"{'n/side':>6} {'solver ms':>10} {'peer ms':>9} {'peer/solver':>11} {'CPU: solver':>11} "
+          f"{'peer':>8} {'ratio':>6} {'charact. ms':>11} {'peer/char.':>10} {'|dk/k| solver':>13} "
+          f"{'|dk/k| char.':>12} {'corr/level':>10}")
+    for n, s, p, c, dk, dkc, corr, note, cs, cp in rows:
+        print(f"{n:6d} {s:10.2f} {p:9.2f} {p / s:11.1f} {cs:11.2f} {cp:8.2f} {cp / cs:6.1f} {c:11.2f} "
+              f"{p / c:10.2f} {dk:13.1e} {dkc:12.1e} {corr / len(LOADS):10.2f}{'  *' if note else ''}")
     if any(r[-1] for r in rows):
         print("* the peer's 100 N steps fail to converge at this size; its time is with the failing steps "
               "halved")
     ls = [r[0] for r in rows if r[0] >= 256] or [r[0] for r in rows if r[0] >= 64]
     if len(ls) >= 2:
-        t = {r[0]: r[1] for r in rows}
+        t, tc = {r[0]: r[1] for r in rows}, {r[0]: r[-2] for r in rows}
         print(f"solver: log-log slope of time vs elements from {ls[0]} to {ls[-1]}: "
-              f"{np.log(t[ls[-1]] / t[ls[0]]) / np.log(ls[-1] / ls[0]):.2f}")
+              f"{np.log(t[ls[-1]] / t[ls[0]]) / np.log(ls[-1] / ls[0]):.2f} (wall), "
+              f"{np.log(tc[ls[-1]] / tc[ls[0]]) / np.log(ls[-1] / ls[0]):.2f} (CPU)")
     if len(sizes) >= 2:
         _equal_accuracy(design, sizes, peers, solved, args.repeat or 9)
 
