@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from fem_helpers import band_rows, banded_spd
 
 from fem.banded import (
     CHOLESKY,
@@ -17,26 +18,11 @@ from fem.banded import (
 )
 
 
-def _rows(A, u):
-    """The row-wise upper band (n, u + 1) of A: rows[j, u - d] = A[j - d, j]."""
-    n = A.shape[0]
-    rows = np.zeros((n, u + 1))
-    for j in range(n):
-        for d in range(min(u, j) + 1):
-            rows[j, u - d] = A[j - d, j]
-    return rows
-
-
-def _spd(n, u, rng):
-    B = np.triu(np.tril(rng.standard_normal((n, n)), u), -u)
-    return np.triu(np.tril(B @ B.T, u), -u) + n * np.eye(n)
-
-
 @pytest.mark.parametrize("n,u", [(40, 5), (3, 5), (6, 5), (25, 2), (9, 1), (1, 0)])
 def test_cholesky_and_solve_match_dense(n, u):
     rng = np.random.default_rng(n + 10 * u)
-    A = _spd(n, u, rng)
-    bt = _rows(A, u)
+    A = banded_spd(n, u, rng)
+    bt = band_rows(A, u)
     U = np.full_like(bt, np.nan)  # every entry written by the factorisation
     code, k, _, _ = cholesky_factor_into(bt, U)
     assert (code, k) == (CHOLESKY, -1)
@@ -55,9 +41,9 @@ def test_cholesky_and_solve_match_dense(n, u):
 def test_indefinite_band_reports_its_pivot_and_falls_back_to_lu():
     rng = np.random.default_rng(7)
     n, u = 30, 5
-    A = _spd(n, u, rng)
+    A = banded_spd(n, u, rng)
     A[17, 17] = -5.0 * n  # the first pivot that fails is equation 17's
-    bt = _rows(A, u)
+    bt = band_rows(A, u)
     code, k, _, _ = cholesky_factor_into(bt, np.empty_like(bt))
     assert (code, k) == (NOT_POSITIVE_DEFINITE, 17)
     U, W, L, piv = factor_workspace(n, u)
