@@ -354,8 +354,8 @@ def width_ratios_on_levels(design, mesh, levels, t_min: float, tolerance: float 
     kr, dr, beta, its = width_ratios(design, mesh, nodes, tolerance)
     if levels.size <= 8:
         return kr, dr, beta, its
-    out = [CubicSpline(np.sqrt(nodes), v)(np.sqrt(levels)) for v in (kr, dr, beta)]
-    return out[0], out[1], out[2], its
+    out = CubicSpline(np.sqrt(nodes), np.column_stack([kr, dr, beta]))(np.sqrt(levels))  # one set-up
+    return out[:, 0], out[:, 1], out[:, 2], its
 
 
 def within_validity(design, beta) -> np.ndarray:
