@@ -18,7 +18,9 @@ def register(sub) -> None:
     p = sub.add_parser("sweep", help="characterise a sample of designs in parallel; the Pareto front",
                        description="Characterise every design of a grid, Latin hypercube or Sobol sample "
                        "over design parameters (a TOML spec: base design, [parameters] with bounds in the "
-                       "keys' units, sample kind and count, loads, mesh), one row in DIR/sweep.partial.csv "
+                       "keys' units, sample kind and count, loads; each design at vsu characterise's default "
+                       "accuracy, the part model converged with an error estimate per load, unless the spec "
+                       "pins elements_per_side), one row in DIR/sweep.partial.csv "
                        "as soon as each is done, then the Pareto front of range, linearity, safety and mass "
                        "with plots, written into DIR as one transaction. An interrupted sweep keeps what it "
                        "finished; rerun it into the same --out to finish it.")
