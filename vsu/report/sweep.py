@@ -104,16 +104,23 @@ def model_summary(rows: list[dict]) -> dict:
             "max_stiffness_error_estimate_percent": max(err) if err else float("nan")}
 
 
+def _short(name: str) -> str:
+    """A width model's name without the band (in sweep.csv): ``none (outside the plate-strip range: ...)``
+    -> ``none, outside the plate-strip range``."""
+    return "none, outside the plate-strip range" if name.startswith("none (outside") else name
+
+
 def _model_line(spec: SweepSpec, model: dict) -> str:
-    """The model in words: the width model, the discretisation and the largest error estimate."""
-    wm = ", ".join(f"{k} ({n})" for k, n in model["width_models"].items()) or spec.model_name
+    """The model in words, two lines: the width model (designs per model), then the discretisation and the
+    largest error estimate."""
+    wm = ", ".join(f"{_short(k)} ({n} designs)" for k, n in model["width_models"].items()) or spec.model_name
     mesh = (f"{spec.elements_per_side} elements per side" if spec.elements_per_side is not None
             else "the default mesh")
     disc = "; ".join(model["discretisation"]) or (
         mesh + (", Richardson-extrapolated" if spec.extrapolated else ", one mesh"))
     err = model["max_stiffness_error_estimate_percent"]
     est = f"; largest error estimate of k_v {err:.2g} %" if np.isfinite(err) else ""
-    return f"width model {wm}; {disc}{est}"
+    return f"width model {wm}\ndiscretisation: {disc}{est}"
 
 
 def sweep_summary(spec: SweepSpec, run: SweepRun, counts: dict, front_idx, rows: list[dict]) -> dict:
@@ -140,7 +147,7 @@ def _run_lines(spec: SweepSpec, run: SweepRun, counts: dict, n_front: int, model
              f"sample" + (f" (seed {spec.seed})" if spec.sample != "grid" else f" {list(spec.levels)}"),
              f"base design {spec.base.name}; {spec.model} model; loads {min(spec.loads_N):g}.."
              f"{max(spec.loads_N):g} N",
-             _model_line(spec, model),
+             *_model_line(spec, model).splitlines(),
              "parameters: " + ", ".join(f"{p.key} in [{p.lower:g}, {p.upper:g}]" for p in spec.parameters),
              "status: " + ", ".join(f"{k} {v}" for k, v in counts.items() if v),
              "Pareto front (range max, linearity deviation min, safety factor max, mass min): "
