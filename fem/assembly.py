@@ -124,15 +124,16 @@ def assemble_into(arrays, x, ul, thl, tangent, direction, F, bt, q, kdir):
 
 
 @jit
-def assemble(arrays, x, ul, thl, n_dofs, n_eq, bw, tangent, direction):
-    """:func:`assemble_into` into new arrays: returns ``(F_int (n_dofs,), bt (n_eq, bw + 1) or empty,
-    q (m, 3), K_dir (n_dofs,) or empty)``."""
+def assemble(arrays, x, ul, thl, n_dofs, n_eq, bw, direction):
+    """:func:`assemble_into` with the tangent into new arrays: returns ``(F_int (n_dofs,), bt (n_eq, bw + 1),
+    q (m, 3), K_dir (n_dofs,) or empty)`` (the tangent flag the literal True, as in the Newton loop: one
+    compiled specialisation of the assembly and the element)."""
     m = ul.shape[0]
     F = np.empty(n_dofs)
     q = np.empty((m, 3))
-    bt = np.empty((n_eq if tangent else 0, bw + 1))
-    kdir = np.empty(n_dofs if tangent and direction.shape[0] > 0 else 0)
-    assemble_into(arrays, x, ul, thl, tangent, direction, F, bt, q, kdir)
+    bt = np.empty((n_eq, bw + 1))
+    kdir = np.empty(n_dofs if direction.shape[0] > 0 else 0)
+    assemble_into(arrays, x, ul, thl, True, direction, F, bt, q, kdir)
     return F, bt, q, kdir
 
 
@@ -343,8 +344,8 @@ class Assembler:
         """
         x, ul, _, thl = es
         dirv = _EMPTY if direction is None else np.ascontiguousarray(direction, dtype=float)
-        F, bt, q, kdir = assemble(self.arrays, x, ul, thl, self.model.n_dofs, self.n_eq, self.bandwidth,
-                                  bool(tangent), dirv)
+        dirv = dirv if tangent else _EMPTY  # (the tangent is assembled either way; returned when asked)
+        F, bt, q, kdir = assemble(self.arrays, x, ul, thl, self.model.n_dofs, self.n_eq, self.bandwidth, dirv)
         band = bt.T if tangent else None
         if direction is not None and tangent:
             return F, band, q, kdir

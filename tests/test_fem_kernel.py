@@ -19,7 +19,9 @@ def _setup(m=6, seed=0):
 
 def _forces(dx0, l0, ea, ei, d, tangent=False):
     """Internal force of elements displaced by d (m, 6) from the undeformed state."""
-    es = beam.update_state(*beam.initial_state(dx0), d[:, 3:5] - d[:, 0:2], d[:, [2, 5]])
+    # (C-ordered increments, as the solvers pass: one compiled specialisation)
+    dth = np.ascontiguousarray(d[:, [2, 5]])
+    es = beam.update_state(*beam.initial_state(dx0), d[:, 3:5] - d[:, 0:2], dth)
     if tangent:
         return beam.internal_force_and_tangent(l0, ea, ei, *es)
     return beam.internal_force(l0, ea, ei, *es)

@@ -275,10 +275,14 @@ def _forces(l0, ea, ei, x, u_l, theta_l, tangent):
     k = np.empty((m if tangent else 0, 6, 6))
     kc = np.empty(6)
     for e in range(m):
-        q[e, 0], q[e, 1], q[e, 2] = element_force(l0[e], ea[e], ei[e], x[e, 0], x[e, 1], u_l[e],
-                                                  theta_l[e, 0], theta_l[e, 1], f[e], kc, tangent)
+        # (the literal flags, as the assembly and local_forces pass: no specialisation of its own)
         if tangent:
+            q[e, 0], q[e, 1], q[e, 2] = element_force(l0[e], ea[e], ei[e], x[e, 0], x[e, 1], u_l[e],
+                                                      theta_l[e, 0], theta_l[e, 1], f[e], kc, True)
             expand_tangent(kc, k[e])
+        else:
+            q[e, 0], q[e, 1], q[e, 2] = element_force(l0[e], ea[e], ei[e], x[e, 0], x[e, 1], u_l[e],
+                                                      theta_l[e, 0], theta_l[e, 1], f[e], kc, False)
     return f, k, q
 
 
@@ -301,7 +305,7 @@ def internal_force(l0, ea, ei, x, u_l, psi, theta_l):
     q : ndarray, shape (m, 3)
         Local forces (N, M1, M2) [N, N m, N m].
     """
-    f, _, q = _forces(l0, ea, ei, x, u_l, theta_l, False)
+    f, _, q = _forces(*_kernel_arrays(l0, ea, ei, x, u_l, theta_l), False)
     return f, q
 
 
@@ -319,4 +323,10 @@ def internal_force_and_tangent(l0, ea, ei, x, u_l, psi, theta_l):
     q : ndarray, shape (m, 3)
         Local forces (N, M1, M2).
     """
-    return _forces(l0, ea, ei, x, u_l, theta_l, True)
+    return _forces(*_kernel_arrays(l0, ea, ei, x, u_l, theta_l), True)
+
+
+def _kernel_arrays(*arrays):
+    """Writable C-ordered float arrays (copies where needed: numba compiles a read-only or Fortran-ordered
+    array apart, once more)."""
+    return tuple(np.require(a, dtype=float, requirements=("C", "W")) for a in arrays)
