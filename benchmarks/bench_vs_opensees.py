@@ -46,11 +46,16 @@ import statistics
 import sys
 import time
 
-import numpy as np
+# single-threaded BLAS for both programs, as vsu itself sets it (vsu/__init__.py) but before this script's
+# own numpy import: OpenBLAS's threads otherwise spin beside the solvers and count in their CPU time
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
-import vsu
-from fem.solvers import solve_load_control
-from vsu.design.mesh import build_mesh
+import numpy as np  # noqa: E402
+
+import vsu  # noqa: E402
+from fem.solvers import solve_load_control  # noqa: E402
+from vsu.design.mesh import build_mesh  # noqa: E402
 
 LOADS = np.arange(100.0, 1000.0, 100.0)
 #: above this many elements per side the condensed k of either solver carries round-off of 1e-5..1e-4
