@@ -14,6 +14,7 @@ the other three sides are their mirror images. SI units (m) throughout.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -129,8 +130,14 @@ def tangent_tau(g: RhombusGeometry, corner: str, radius_m: float) -> float:
     InputError
         The centre does not cross the diagonal there: no fillet of that radius fits at the corner.
     """
+    return _tangent_tau(g, corner, float(radius_m))
+
+
+@functools.lru_cache(maxsize=512)
+def _tangent_tau(g: RhombusGeometry, corner: str, r: float) -> float:
+    """:func:`tangent_tau`, cached per geometry (the corner offsets and the volume each ask for it)."""
     f = side_frames(g)
-    L, r = g.side_length_m, float(radius_m)
+    L = g.side_length_m
     (ax, ay), (dx, dy), (nx, ny) = f.start[0], f.direction[0], f.normal[0]
     if corner not in ("A", "B"):
         raise InputError("corner", corner, "A or B")
@@ -316,5 +323,10 @@ def filleted_profile_area(obj: Design | RhombusGeometry) -> float:
 
 def filleted_volume(obj: Design | RhombusGeometry) -> float:
     """Exact volume of the flexure with its fillets, area times width [m^3]."""
-    g = as_geometry(obj)
+    return _filleted_volume(as_geometry(obj))
+
+
+@functools.lru_cache(maxsize=512)
+def _filleted_volume(g: RhombusGeometry) -> float:
+    """:func:`filleted_volume` of a geometry, cached (every characterisation reports it)."""
     return filleted_profile_area(g) * g.width_m

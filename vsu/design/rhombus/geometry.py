@@ -6,6 +6,7 @@ profile (mitred corners, the inner opening): ``docs/notes/modules.md``.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -223,7 +224,13 @@ def inner_meeting_positions(obj: Design | RhombusGeometry) -> np.ndarray:
     opening; outside them the side lies within a solid corner region. Since the profile is symmetric,
     sides AB and CD share one row, BC and DA the mirrored one.
     """
-    g = as_geometry(obj)
+    return _inner_meeting_positions(as_geometry(obj)).copy()
+
+
+@functools.lru_cache(maxsize=512)
+def _inner_meeting_positions(g: RhombusGeometry) -> np.ndarray:
+    """:func:`inner_meeting_positions` of a geometry, cached (the corner offsets, the fillets' tangent points
+    and the volume each ask for it; callers get a copy)."""
     f = side_frames(g)
     L = g.side_length_m
     # two corner half-angles (a at A and C, pi/2 - a at B and D): one root each, not one per side end
