@@ -6,7 +6,7 @@ a reference load pattern and prescribed displacements. Solvers scale the referen
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
@@ -48,6 +48,9 @@ class Model:
     prescribed : array_like, shape (n, 3), optional
         Reference values of the prescribed DOFs [m, m, rad], scaled by the load factor (zero by default:
         plain supports). Entries at free DOFs must be zero.
+    check : bool
+        False skips the checks (the arrays are still converted and copied): for models valid by
+        construction (:func:`vsu.design.mesh.build_mesh`'s). Default True.
     """
 
     nodes: np.ndarray
@@ -57,8 +60,33 @@ class Model:
     supports: np.ndarray = field(default=None)
     loads: np.ndarray = field(default=None)
     prescribed: np.ndarray = field(default=None)
+    check: InitVar[bool] = True
 
-    def __post_init__(self):
+    def __post_init__(self, check: bool = True):
+        arrays = self._validated() if check else self._converted()
+        # the arrays are this model's own copies: made read-only
+        for name in ("nodes", "elements", "EA", "EI", "supports", "loads", "prescribed"):
+            v = arrays[name]
+            v.flags.writeable = False
+            object.__setattr__(self, name, v)
+
+    def _converted(self) -> dict:
+        """The arrays as :meth:`_validated` makes them, unchecked."""
+        nodes = np.array(self.nodes, dtype=float)
+        n, m = nodes.shape[0], np.shape(self.elements)[0]
+        out = {"nodes": nodes, "elements": np.asarray(self.elements).astype(np.int64)}
+        for name in ("EA", "EI"):
+            v = np.array(getattr(self, name), dtype=float)
+            out[name] = np.full(m, float(v)) if v.ndim == 0 else v
+        sup = self.supports
+        out["supports"] = np.zeros((n, 3), bool) if sup is None else np.array(sup, dtype=bool)
+        for name in ("loads", "prescribed"):
+            v = getattr(self, name)
+            out[name] = np.zeros((n, 3)) if v is None else np.array(v, dtype=float)
+        return out
+
+    def _validated(self) -> dict:
+        """This model's arrays, converted and checked."""
         # the checks are aggregated (a model is built for every solve); the details only when one fails
         nodes = np.array(self.nodes, dtype=float)
         if nodes.ndim != 2 or nodes.shape[1] != 2 or nodes.shape[0] < 2:
@@ -127,11 +155,7 @@ class Model:
             raise ModelError("prescribed", "non-zero prescribed value at a DOF that is not supported")
         if not supports.any():
             raise ModelError("supports", "the model has no supports: it is a mechanism (rigid-body motion)")
-        # the arrays are this model's own copies: made read-only
-        for name, v in (("nodes", nodes), ("elements", elements), ("EA", arrays["EA"]), ("EI", arrays["EI"]),
-                        ("supports", supports), ("loads", out["loads"]), ("prescribed", out["prescribed"])):
-            v.flags.writeable = False
-            object.__setattr__(self, name, v)
+        return {"nodes": nodes, "elements": elements, **arrays, "supports": supports, **out}
 
     @property
     def n_nodes(self) -> int:

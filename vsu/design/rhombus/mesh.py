@@ -334,7 +334,7 @@ def build_mesh(design: Design, elements_per_side: int | None = None, kind: str =
         sup[n, 0] = sup[n, 2] = True  # B (and B'): on the BD axis, no rotation
         loads = np.zeros((n + 1, 3))
         loads[0, 0] = -0.5  # t/2 on A per unit wire tension (AB carries half, AD the other half)
-        model = Model(nodes, elements, ea, ei, sup, loads)
+        model = Model(nodes, elements, ea, ei, sup, loads, check=False)  # valid by construction
         return FlexureMesh(model, kind, n, s, np.zeros(n, int), h_end, g.width_m, 0, -1, offsets,
                            np.ones(n, bool), design)
     return _full_mesh(design, s, ea, ei, h_end, offsets, (A, B, C, D))
@@ -411,5 +411,5 @@ def _full_mesh(design: Design, s, ea, ei, h_end, offsets: CornerOffsets, corners
     sup[nB, 0] = True
     loads = np.zeros((len(nodes), 3))
     loads[nA, 0], loads[nC, 0] = -1.0, 1.0
-    model = Model(nodes, elements, EA, EI, sup, loads)
+    model = Model(nodes, elements, EA, EI, sup, loads, check=False)  # valid by construction
     return FlexureMesh(model, "full", n, s, side, h4, g.width_m, nA, nC, offsets, flexible, design)
