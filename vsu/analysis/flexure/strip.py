@@ -248,8 +248,9 @@ class PlateStrip:
         self._band_map = band_map
         self._rows0 = np.ascontiguousarray(self.band0.T).ravel()
         self._poisson_load = self._load_gauss * (self.nu * self.D_gauss)[None, :]
-        self.arrays = StripArrays(*_csr(self._pair_weight), *band_map_csr, self._rows0,
-                                  *_csr(self._poisson_load), np.ascontiguousarray(self.fy), *_csr(self.Xv),
+        self.arrays = StripArrays(*_dense_csr(self._pair_weight), *band_map_csr, self._rows0,
+                                  *_dense_csr(self._poisson_load), np.ascontiguousarray(self.fy),
+                                  *_dense_csr(self.Xv),
                                   np.ascontiguousarray(self._m0), np.ascontiguousarray(self._edge),
                                   -self._D_eval * self.nu, self.E * self.h_eval, pi.astype(np.int64),
                                   pk.astype(np.int64), REFINE_MAX, REFINE_RTOL,
@@ -289,6 +290,15 @@ class PlateStrip:
             self.reset()
             raise SingularStiffnessError("plate strip: the matrix is not positive definite")
         return out
+
+
+def _dense_csr(a: np.ndarray) -> tuple:
+    """:func:`_csr` of a dense 2D array, the same arrays (its non-zeros row by row, columns ascending:
+    what scipy's conversion gives) without scipy's COO round trip (a new geometry's strip converts three)."""
+    r, c = np.nonzero(a)
+    indptr = np.zeros(a.shape[0] + 1, np.int64)
+    np.cumsum(np.bincount(r, minlength=a.shape[0]), out=indptr[1:])
+    return indptr, c.astype(np.int64), np.ascontiguousarray(a[r, c], dtype=float)
 
 
 def _csr(a) -> tuple:
