@@ -82,6 +82,10 @@ moving_point_mm = [0, -50, 60]
     (["swtd", MODULE, "--rotation-deg", "0,0,0", "--torque", "1,2,3", "--stiffness-matrix", "1,2"],
      "9 comma-separated"),
     (["swtd", "--torque", "2", "--angle", "0.05", "--max-min-eigenvalue"], "needs MODULE.toml"),
+    # an A:B:STEP range is quoted as written and answered with its form (was '1,2' and "comma-separated")
+    (["map", MODULE, "--about", "z", "--angles-deg=1:2"], "'1:2': expected A:B:STEP"),
+    (["map", MODULE, "--about", "z", "--angles-deg=0:x:10"], "'0:x:10': expected A:B:STEP"),
+    (["map", MODULE, "--about", "z", "--angles-deg=0:inf:10"], "'0:inf:10': expected A:B:STEP"),
 ])
 def test_bad_input_one_line_exit_2(argv, needle, capsys):
     status, _, err = run(["joint", *argv], capsys)

@@ -190,13 +190,17 @@ def parse_numbers(text, flag: str, unit: str, count: int | None = None) -> list[
 
 def parse_range(text, flag: str, unit: str, allowed: str, most: int, lead: int = 0, count: int | None = None):
     """``text`` written A:B:STEP after ``lead`` leading numbers (``I:A:B:STEP``): the leading numbers and the
-    values A, A + STEP, ... to B, at most ``most`` steps. Any other input is bad input naming ``flag``: what
-    :func:`parse_numbers` refuses (with ``count``, a wrong number of values too), else ``allowed``."""
+    values A, A + STEP, ... to B, at most ``most`` steps. Any other input (not numbers, NaN or infinity, a
+    wrong count of colon-separated values) is bad input naming ``flag`` and quoting ``text`` as written, with
+    ``allowed``. ``count``: the number of values, when not ``lead + 3``."""
     import numpy as np
 
-    parts = parse_numbers(str(text).replace(":", ","), flag, unit, count)
-    if len(parts) != lead + 3 or parts[-1] <= 0 or parts[-2] < parts[-3] \
-            or (parts[-2] - parts[-3]) / parts[-1] > most:
+    try:
+        parts = [float(p.strip()) for p in str(text).replace(",", ":").split(":")]  # (commas as before)
+    except ValueError:
+        raise InputError(flag, text, allowed, unit=unit) from None
+    if len(parts) != (lead + 3 if count is None else count) or not all(math.isfinite(v) for v in parts) \
+            or parts[-1] <= 0 or parts[-2] < parts[-3] or (parts[-2] - parts[-3]) / parts[-1] > most:
         raise InputError(flag, text, allowed, unit=unit)
     *head, a, b, step = parts
     return head, np.arange(a, b + 0.5 * step, step)
