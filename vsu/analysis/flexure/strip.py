@@ -189,7 +189,7 @@ class PlateStrip:
     D b kappa + Delta M with Delta M(x) = -D nu [w_y]_{-b/2}^{b/2} + E h kappa int w^2 dy. Bicubic Hermite
     (Bogner-Fox-Schmit) elements on a tensor mesh graded towards the ends and the free edge, half the width
     (symmetry), the mean eliminated exactly; the banded system is solved by
-    :func:`fem.refine.refined_solve` (in :func:`~vsu.analysis.flexure.strip_kernels.strip_moment`).
+    :func:`fem.refine.refined_solve_into` (in :func:`~vsu.analysis.flexure.strip_kernels.strip_moment`).
 
     Parameters: the flexible length and width [m], ``thickness(x)`` [m], E [Pa], nu, the points where
     Delta M is wanted (beam element midpoints) [m], and the elements along the length and the half width.

@@ -58,7 +58,7 @@ class StripArrays(NamedTuple):
     #: (n_pairs,) the x DOFs (in the band's numbering) of each kappa^2 pair (whose block is ``m0``)
     pair_i: np.ndarray
     pair_k: np.ndarray
-    #: refinement of :func:`fem.refine.refined_solve` (``rtol``: of a solve to be exact)
+    #: refinement of :func:`fem.refine.refined_solve_into` (``rtol``: of a solve to be exact)
     max_steps: int
     rtol: float
     rate: float
@@ -109,8 +109,8 @@ def strip_moment(sa, sw, kg, kappa, out, rtol):
     """Delta M [N m] at the evaluation points into ``out`` for the signed curvature ``kg`` at the x Gauss
     points and ``kappa`` at the evaluation points [1/m] (the strip of
     :class:`~vsu.analysis.flexure.strip.PlateStrip`: band and load assembled, solved by
-    :func:`fem.refine.refined_solve` on ``sw``'s last factor, refined to ``rtol``). Returns the factor code
-    (CHOLESKY or the failure of the factorisation; then ``out`` is meaningless)."""
+    :func:`fem.refine.refined_solve_into` on ``sw``'s last factor, refined to ``rtol``). Returns the factor
+    code (CHOLESKY or the failure of the factorisation; then ``out`` is meaningless)."""
     ng = kg.shape[0]
     kg2 = np.empty(ng)
     for g in range(ng):
@@ -140,19 +140,9 @@ def strip_moment(sa, sw, kg, kappa, out, rtol):
     if code != CHOLESKY:
         return code
     m = out.shape[0]
-    aw = np.empty(ny)
+    aw, maw = np.empty(ny), np.empty(ny)
     for e in range(m):
-        for a in range(ny):
-            s = 0.0
-            for j in range(sa.xv_ptr[e], sa.xv_ptr[e + 1]):
-                s += sa.xv_val[j] * z[sa.xv_idx[j] * ny + a]
-            aw[a] = s
-        w2 = 0.0
-        for b in range(ny):
-            s = 0.0
-            for a in range(ny):
-                s += aw[a] * sa.m0[a, b]
-            w2 += s * aw[b]
+        w2 = _point_values(sa, z, e, aw, maw)
         slope = 0.0
         for a in range(ny):
             slope += aw[a] * sa.edge[a]
@@ -260,19 +250,28 @@ def _strip_linearised(sa, sw, kappa):
     g, w2 = np.empty((m, ny)), np.empty(m)
     aw = np.empty(ny)
     for e in range(m):
-        for a in range(ny):
-            s = 0.0
-            for j in range(sa.xv_ptr[e], sa.xv_ptr[e + 1]):
-                s += sa.xv_val[j] * z[sa.xv_idx[j] * ny + a]
-            aw[a] = s
-        w2[e] = 0.0
-        for b in range(ny):
-            s = 0.0
-            for a in range(ny):
-                s += aw[a] * sa.m0[a, b]
-            g[e, b] = s
-            w2[e] += s * aw[b]
+        w2[e] = _point_values(sa, z, e, aw, g[e])
     return y, g, w2
+
+
+@jit
+def _point_values(sa, z, e, aw, maw):
+    """The strip's solution ``z`` at evaluation point ``e``: w(x_e) in the transverse shapes into ``aw``,
+    m0 aw into ``maw``; returns int w^2 dy = aw . m0 aw."""
+    ny = aw.shape[0]
+    for a in range(ny):
+        s = 0.0
+        for j in range(sa.xv_ptr[e], sa.xv_ptr[e + 1]):
+            s += sa.xv_val[j] * z[sa.xv_idx[j] * ny + a]
+        aw[a] = s
+    w2 = 0.0
+    for b in range(ny):
+        s = 0.0
+        for a in range(ny):
+            s += aw[a] * sa.m0[a, b]
+        maw[b] = s
+        w2 += s * aw[b]
+    return w2
 
 
 @jit
