@@ -165,6 +165,9 @@ def main() -> None:
     print("reference design, quarter model, k_v at 100..900 N from 0 in 100 N steps; medians of alternating "
           "runs")
     rows, peers, solved = [], {}, {}
+    # the default characterisation is timed first: right after the 4096-element runs the same call took
+    # 25 ms instead of 14.7 (measured 2026-12-22, the heap those runs leave), which is not its cost
+    default = _time_default(design, args.repeat or 9) if len(sizes) >= 2 else None
     for n in sizes:
         mesh = build_mesh(design, n)
         reps = args.repeat or (15 if n <= 128 else 9 if n <= 1024 else 3)
@@ -220,10 +223,25 @@ def main() -> None:
               f"{np.log(t[ls[-1]] / t[ls[0]]) / np.log(ls[-1] / ls[0]):.2f} (wall), "
               f"{np.log(tc[ls[-1]] / tc[ls[0]]) / np.log(ls[-1] / ls[0]):.2f} (CPU)")
     if len(sizes) >= 2:
-        _equal_accuracy(design, sizes, peers, solved, args.repeat or 9)
+        _equal_accuracy(sizes, peers, solved, default)
 
 
-def _equal_accuracy(design, sizes, peers, solved, reps):
+def _time_default(design, reps):
+    """Median wall and CPU [ms] of the default ``vsu.characterise(design)`` (after a warm-up call), its
+    width model and its largest own error estimate in k."""
+    vsu.characterise(design)  # warm up
+    wall, cpu, est = [], [], 0.0
+    for _ in range(reps):
+        dt, r, c = _time(lambda: vsu.characterise(design))
+        wall.append(dt)
+        cpu.append(c)
+    ext = getattr(r, "extrapolation", None)
+    if ext is not None:
+        est = float(np.max(np.abs(np.asarray(ext.stiffness_error_N_per_m) / r.stiffness_N_per_m)))
+    return statistics.median(wall) * 1e3, statistics.median(cpu) * 1e3, r.width_model, est
+
+
+def _equal_accuracy(sizes, peers, solved, default):
     """The default characterisation against the cheapest peer mesh within 0.01 % of mesh-converged k."""
     usable = [n for n in sorted(sizes) if n <= ROUND_OFF_SIZE]
     coarse, fine = (usable or sorted(sizes))[-2:]
@@ -236,18 +254,9 @@ def _equal_accuracy(design, sizes, peers, solved, reps):
         print(f"  peer at {n:5d} elements per side: max |k / k_converged - 1| {100 * err:.4f} %")
         if within is None and err <= 1e-4:
             within = n
-    vsu.characterise(design)  # warm up
-    wall, cpu, est = [], [], 0.0
-    for _ in range(reps):
-        dt, r, c = _time(lambda: vsu.characterise(design))
-        wall.append(dt)
-        cpu.append(c)
-    ext = getattr(r, "extrapolation", None)
-    if ext is not None:
-        est = float(np.max(np.abs(np.asarray(ext.stiffness_error_N_per_m) / r.stiffness_N_per_m)))
-    w, c = statistics.median(wall) * 1e3, statistics.median(cpu) * 1e3
-    print(f"default vsu.characterise (part model {r.width_model}, converged): {w:.2f} ms wall, {c:.2f} ms "
-          f"CPU; its own discretisation error estimate max {100 * est:.4f} % in k")
+    w, c, model, est = default
+    print(f"default vsu.characterise (part model {model}, converged; timed before the sizes): {w:.2f} ms "
+          f"wall, {c:.2f} ms CPU; its own discretisation error estimate max {100 * est:.4f} % in k")
     if within is None:
         print("no peer mesh of these sizes is within 0.01 % of mesh-converged k")
         return
