@@ -188,18 +188,18 @@ def parse_numbers(text, flag: str, unit: str, count: int | None = None) -> list[
     return values
 
 
-def parse_range(text, flag: str, unit: str, allowed: str, most: int, lead: int = 0, count: int | None = None):
+def parse_range(text, flag: str, unit: str, allowed: str, most: int, lead: int = 0):
     """``text`` written A:B:STEP after ``lead`` leading numbers (``I:A:B:STEP``): the leading numbers and the
     values A, A + STEP, ... to B, at most ``most`` steps. Any other input (not numbers, NaN or infinity, a
     wrong count of colon-separated values) is bad input naming ``flag`` and quoting ``text`` as written, with
-    ``allowed``. ``count``: the number of values, when not ``lead + 3``."""
+    ``allowed``."""
     import numpy as np
 
     try:
         parts = [float(p.strip()) for p in str(text).replace(",", ":").split(":")]  # (commas as before)
     except ValueError:
         raise InputError(flag, text, allowed, unit=unit) from None
-    if len(parts) != (lead + 3 if count is None else count) or not all(math.isfinite(v) for v in parts) \
+    if len(parts) != lead + 3 or not all(math.isfinite(v) for v in parts) \
             or parts[-1] <= 0 or parts[-2] < parts[-3] or (parts[-2] - parts[-3]) / parts[-1] > most:
         raise InputError(flag, text, allowed, unit=unit)
     *head, a, b, step = parts

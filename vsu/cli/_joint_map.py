@@ -43,7 +43,7 @@ def _inputs(args):
 
     module = load_module(args.module, field="MODULE.toml")
     _, angles = parse_range(args.angles_deg, "--angles-deg", "deg", "A:B:STEP with A <= B, STEP > 0, at most "
-                            "1000 poses", 1000, count=3)
+                            "1000 poses", 1000)
     tau = ([0.0] * module.dof if args.torque is None
            else parse_numbers(args.torque, "--torque", "N m", module.dof))
     limits = None if args.tension_limits is None else parse_numbers(args.tension_limits, "--tension-limits",
