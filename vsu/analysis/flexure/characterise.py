@@ -271,10 +271,10 @@ def _solve_meshes(design, loads, t_max, elements_per_side, model, dense_points, 
     stations = [side_stations(design, n // 4)] if n % 4 == 0 else []  # nested: n / 4 (the estimate's),
     if not stations or 4 * (stations[0].size - 1) != n:  # n / 2, n (a very coarse mesh may get a node
         stations = [side_stations(design, n // 2)]  # more at a taper end: then two meshes only)
-    while len(stations) < 3 and 2 * (stations[-1].size - 1) <= n:
+    # at least the bisection of the first (a coarse n whose taper-end nodes give n / 2 more elements: the
+    # fine mesh then has a little more than n), a third while it stays within n
+    while len(stations) < 2 or (len(stations) < 3 and 2 * (stations[-1].size - 1) <= n):
         stations.append(bisect_stations(stations[-1]))
-    if len(stations) < 2:  # a coarse n whose taper-end nodes make n / 2 more than n / 2 elements: the fine
-        stations.append(bisect_stations(stations[0]))  # mesh is its bisection (a little more than n)
     fine = _solve_path(design, build_mesh(design, kind=model, stations=stations[-1]), loads, t_max,
                        dense_points, progress, width)
     # (the error estimate's mesh, when there are three, gives only the report loads' k, delta and stress)
