@@ -213,7 +213,7 @@ def main() -> None:
     for n, s, p, c, dk, dkc, corr, note, cs, cp in rows:
         print(f"{n:6d} {s:10.2f} {p:9.2f} {p / s:11.1f} {cs:11.2f} {cp:8.2f} {cp / cs:6.1f} {c:11.2f} "
               f"{p / c:10.2f} {dk:13.1e} {dkc:12.1e} {corr / len(LOADS):10.2f}{'  *' if note else ''}")
-    if any(r[-1] for r in rows):
+    if any(r[7] for r in rows):  # the note (the two CPU columns follow it)
         print("* the peer's 100 N steps fail to converge at this size; its time is with the failing steps "
               "halved")
     ls = [r[0] for r in rows if r[0] >= 256] or [r[0] for r in rows if r[0] >= 64]
