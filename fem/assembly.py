@@ -326,7 +326,7 @@ class Assembler:
             Element state ``(x (m, 2), u_l (m,), psi (m,), theta_l (m, 2))`` (from :meth:`advance`); it
             carries everything the kernel needs, so the global displacements are not passed.
         tangent : bool
-            Also assemble the banded tangent.
+            Also return the banded tangent (one compiled kernel assembles it either way).
         direction : ndarray, shape (3 n,), optional
             With ``tangent``: also return the product ``K_t @ direction`` (all DOFs), e.g. the coupling of
             prescribed displacements into the free equations.

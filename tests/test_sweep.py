@@ -93,7 +93,7 @@ def test_the_default_is_characterises_default_accuracy(tmp_path):
         assert r["width_model"] == "plate-strip"
         assert "Richardson-extrapolated from 32/64" in r["discretisation"]
         errors.append(float(r["max_stiffness_error_estimate_percent"]))
-        assert 0 < errors[-1] < 0.01  # the 0.01 % of mesh-converged
+        assert 0 < errors[-1] < 0.01  # its own estimate (the model: test_default_vs_3d)
         assert float(r["stiffness_error_estimate_at_900N_N_per_m"]) > 0
     model = json.loads((tmp_path / "o" / "sweep_summary.json").read_text())["model"]
     assert model["width_models"] == {"plate-strip": 2}

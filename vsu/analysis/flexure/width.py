@@ -323,7 +323,7 @@ def _node(beam, strip, gauss_el, t, state, tolerance, out):
 
 
 def _failed(design, outcome, t, strip):
-    """Raise the error of a failed :func:`~vsu.analysis.flexure.strip_kernels.width_nodes` at tension t."""
+    """Raise the error of a failed width node (:func:`_node`: its fixed point or its tangent) at tension t."""
     if outcome == FP_BEAM_FAILED:
         raise AnalysisError(f"{design.name}: width model: FE solve failed: no convergence of the beam at "
                             f"t = {t:g} N within {_TOLERANCES.max_iter} corrections")
