@@ -56,7 +56,8 @@ STATUSES = {
 OBJECTIVES = {"range": True, "linearity_max_deviation": False, "min_safety_factor": True, "mass_kg": False}
 #: most designs in one sweep
 MAX_DESIGNS = 10_000_000
-#: fewest elements per side Richardson extrapolation takes (two nested meshes; 4 and 6 give one)
+#: fewest elements per side a sweep or tolerance study extrapolates (characterise itself takes 4 and up since
+#: it bisects a tapered design's coarse mesh; the stricter floor kept: spec files keep their answer)
 MIN_EXTRAPOLATED_ELEMENTS = 8
 _SPEC_KEYS = ("base", "sample", "count", "levels", "seed", "elements_per_side", "model", "extrapolate",
               "width_model", "loads_N", "min_safety_factor", "parameters", "name", "description")
